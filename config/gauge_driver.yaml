@@ -1,0 +1,4 @@
+# Strain-gauge driver (one instance per gauge; the gauge is chosen in the launch file).
+gauge_driver:
+  tare_window_s: 0.5          # samples before the pass start averaged as zero load, (0, 60]
+  diagnostics_period_s: 1.0   # /diagnostics period, [0.1, 60]

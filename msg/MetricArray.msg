@@ -1,0 +1,3 @@
+Header header
+int32 model_version          # ledger entry the metrics belong to
+soilbin_twin/Metric[] metrics

@@ -1,0 +1,34 @@
+# SPDX-License-Identifier: MIT
+# ROS bridge, nodes, offline programs and ROS tests.
+include_guard(GLOBAL)
+include_directories(${catkin_INCLUDE_DIRS} ${CATKIN_DEVEL_PREFIX}/include)
+
+set(_bridge ${PROJECT_SOURCE_DIR}/src/soilbin_twin/bridge)
+add_library(soilbin_bridge
+  ${_bridge}/params.cpp ${_bridge}/stream_health.cpp ${_bridge}/gauge_driver_node.cpp
+  ${_bridge}/imu_driver_node.cpp ${_bridge}/cart_driver_node.cpp ${_bridge}/pass_recorder_node.cpp
+  ${_bridge}/pass_bag.cpp)
+target_link_libraries(soilbin_bridge PUBLIC soilbin_drivers ${catkin_LIBRARIES})
+add_dependencies(soilbin_bridge ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
+
+foreach(node gauge_driver imu_driver cart_driver pass_recorder)
+  add_executable(${node}_node src/nodes/${node}_node.cpp)
+  target_link_libraries(${node}_node soilbin_bridge)
+endforeach()
+
+add_executable(run_pass src/offline/run_pass.cpp)
+target_link_libraries(run_pass soilbin_bridge)
+add_executable(soilbin src/offline/soilbin.cpp)
+target_link_libraries(soilbin soilbin_bridge)
+
+# Hardware side: plain LCM program, no ROS.
+add_executable(virtual_bin src/offline/virtual_bin_main.cpp)
+target_link_libraries(virtual_bin soilbin_drivers)
+
+# ROS integration tests (test/ros/CMakeLists.txt).
+if(EXISTS ${PROJECT_SOURCE_DIR}/test/ros/CMakeLists.txt)
+  add_subdirectory(test/ros)
+endif()
+
+add_executable(make_truth_run src/offline/make_truth_run.cpp)
+target_link_libraries(make_truth_run soilbin_core)

@@ -1,0 +1,129 @@
+// SPDX-License-Identifier: MIT
+// soilbin: the headless command-line tool.
+//   soilbin summary BAG... [--truth RUN.yaml]   what a recorded pass holds, and how it
+//                                                compares with the truth run it was made from
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "soilbin_twin/bridge/pass_bag.h"
+#include "soilbin_twin/core/truth_run.h"
+
+namespace {
+
+using soilbin_twin::core::PassRecord;
+using soilbin_twin::core::TruthRun;
+
+double rateHz(const std::vector<double>& t) {
+  if (t.size() < 2) return 0.0;
+  return (t.size() - 1) / (t.back() - t.front());
+}
+
+template <typename V>
+std::vector<double> times(const V& v) {
+  std::vector<double> t;
+  for (const auto& s : v) t.push_back(s.time_s);
+  return t;
+}
+
+/// Mean of the valid forces with displacement in [from, to] and the truth at the same points.
+void steadyMean(const char* label, const std::vector<PassRecord::ForceSample>& f, const char* column,
+                const TruthRun* truth, double from_m, double to_m) {
+  double sum = 0, sum_truth = 0;
+  int n = 0;
+  for (const auto& s : f) {
+    if (!s.valid || s.displacement_m < from_m || s.displacement_m > to_m) continue;
+    sum += s.force_n;
+    if (truth) sum_truth += truth->at(column, s.displacement_m);
+    ++n;
+  }
+  if (n == 0) return;
+  std::printf("  %-10s steady mean (%.1f-%.1f m): %8.2f N", label, from_m, to_m, sum / n);
+  if (truth)
+    std::printf("   truth %8.2f N   difference %+6.2f %%", sum_truth / n, 100.0 * (sum - sum_truth) / sum_truth);
+  std::printf("   (%d samples)\n", n);
+}
+
+int summary(const std::vector<std::string>& bags, const std::string& truth_path) {
+  std::unique_ptr<TruthRun> truth;
+  if (!truth_path.empty()) truth = std::make_unique<TruthRun>(TruthRun::load(truth_path));
+  int bad = 0;
+  for (const auto& path : bags) {
+    const PassRecord rec = soilbin_twin::bridge::readPassBag(path);
+    std::printf("%s\n", path.c_str());
+    try {
+      const auto [start, end] = rec.passBounds();
+      std::printf("  pass %d  tool %s  speed %.3f m/s  distance %.3f m  depth %.3f m  duration %.2f s  end: %s\n",
+                  start.pass_id, start.tool.c_str(), start.speed_mps, start.distance_m, start.depth_m,
+                  end.time_s - start.time_s, end.reason.c_str());
+    } catch (const std::exception& e) {
+      std::printf("  %s\n", e.what());
+      ++bad;
+    }
+    std::printf("  streams: cart %zu (%.1f Hz)  hp_cone %zu (%.1f Hz)  sweep %zu (%.1f Hz)  vp %zu (%.1f Hz)  "
+                "imu %zu (%.1f Hz)  events %zu  config %s\n",
+                rec.cart.size(), rateHz(times(rec.cart)), rec.hp_cone.size(), rateHz(times(rec.hp_cone)),
+                rec.sweep.size(), rateHz(times(rec.sweep)), rec.vp.size(), rateHz(times(rec.vp)), rec.imu.size(),
+                rateHz(times(rec.imu)), rec.events.size(), rec.config_yaml.empty() ? "missing" : "recorded");
+    const std::string tool = rec.events.empty() ? "" : rec.events.front().tool;
+    if (!rec.cart.empty() && tool != "vp") {
+      double vmax = 0, sum = 0, sum2 = 0;
+      int n = 0;
+      for (const auto& c : rec.cart) {
+        vmax = std::max(vmax, c.velocity_mps);
+        if (c.position_m > 0.5 && c.position_m < 2.5) {
+          sum += c.velocity_mps;
+          sum2 += c.velocity_mps * c.velocity_mps;
+          ++n;
+        }
+      }
+      if (n > 1)
+        std::printf("  cart speed 0.5-2.5 m: mean %.3f m/s  std %.3f m/s  (paper: 0.5 and 0.043)\n", sum / n,
+                    std::sqrt(std::max(0.0, sum2 / n - (sum / n) * (sum / n))));
+    }
+    if (tool == "hp" || tool == "hp_sweep") steadyMean("hp_cone", rec.hp_cone, "hp_cone_force_n", truth.get(), 1.0, 2.5);
+    if (tool == "sweep" || tool == "hp_sweep") steadyMean("sweep", rec.sweep, "sweep_force_n", truth.get(), 1.0, 2.5);
+    if (tool == "vp" && !rec.vp.empty()) {
+      double fmax = 0, dmax = 0;
+      for (const auto& s : rec.vp)
+        if (s.valid) {
+          fmax = std::max(fmax, s.force_n);
+          dmax = std::max(dmax, s.depth_m);
+        }
+      std::printf("  vp         max force %.1f N (CPR %.2f MPa) at depths to %.3f m\n", fmax, fmax / 1e-4 / 1e6, dmax);
+    }
+  }
+  return bad == 0 ? 0 : 1;
+}
+
+int usage() {
+  std::cerr << "usage: soilbin summary BAG... [--truth RUN.yaml]\n";
+  return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) return usage();
+  const std::string cmd = argv[1];
+  try {
+    if (cmd == "summary") {
+      std::vector<std::string> bags;
+      std::string truth;
+      for (int i = 2; i < argc; ++i) {
+        const std::string a = argv[i];
+        if (a == "--truth" && i + 1 < argc) truth = argv[++i];
+        else bags.push_back(a);
+      }
+      if (bags.empty()) return usage();
+      return summary(bags, truth);
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "soilbin " << cmd << ": " << e.what() << "\n";
+    return 1;
+  }
+  return usage();
+}

@@ -1,0 +1,132 @@
+// SPDX-License-Identifier: MIT
+#include "soilbin_twin/bridge/gauge_driver_node.h"
+
+#include <diagnostic_msgs/DiagnosticArray.h>
+#include <geometry_msgs/WrenchStamped.h>
+
+#include <soilbin_twin/GaugeRaw.h>
+#include <soilbin_twin/PenetrationResistance.h>
+
+namespace soilbin_twin::bridge {
+namespace {
+drivers::DaqConfig loadDaq(const ros::NodeHandle& pnh) {
+  return drivers::DaqConfig::loadFile(requiredParam(pnh, "daq_config"));
+}
+int channelOf(const ros::NodeHandle& pnh) {
+  const std::string g = requiredParam(pnh, "gauge");
+  const int ch = drivers::gaugeChannelFromName(g);
+  if (ch < 0)
+    throw std::runtime_error("parameter '" + pnh.resolveName("gauge") + "' = '" + g +
+                             "' is not a gauge; allowed: hp_cone, sweep, vp");
+  return ch;
+}
+}  // namespace
+
+GaugeDriverNode::GaugeDriverNode(ros::NodeHandle nh, ros::NodeHandle pnh)
+    : nh_(nh),
+      channel_(channelOf(pnh)),
+      daq_(loadDaq(pnh)),
+      params_(GaugeDriverParams::loadFile(requiredParam(pnh, "node_config"))),
+      model_(daq_.gauges[channel_], 0),
+      health_(std::string("gauge ") + drivers::gaugeName(channel_), daq_.clock) {
+  frame_id_ = channel_ == drivers::kHpCone ? "hp_cone" : channel_ == drivers::kSweep ? "sweep" : "vp_cone";
+  pnh.param("frame_id", frame_id_, frame_id_);
+  force_pub_ = nh_.advertise<geometry_msgs::WrenchStamped>("force", 100);
+  if (channel_ != drivers::kSweep) resistance_pub_ = nh_.advertise<PenetrationResistance>("resistance", 100);
+  raw_pub_ = nh_.advertise<GaugeRaw>("raw", 100);
+  diag_pub_ = ros::NodeHandle().advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 10);
+  event_sub_ = ros::NodeHandle().subscribe("/run/events", 10, &GaugeDriverNode::onRunEvent, this);
+  cart_sub_ = ros::NodeHandle().subscribe("/cart/state", 10, &GaugeDriverNode::onCartState, this);
+  diag_timer_ = nh_.createWallTimer(ros::WallDuration(params_.diagnostics_period_s),
+                                    &GaugeDriverNode::publishDiagnostics, this);
+  std::string url = drivers::kDefaultLcmUrl;
+  pnh.param("lcm_url", url, url);
+  daq_io_ = std::make_unique<drivers::LcmDaq>(url);
+  daq_io_->onGauge([this](const soilbin_lcm::strain_gauge_sample_t& s, double t) { onSample(s, t); });
+  lcm_thread_ = std::thread([this] {
+    while (running_) daq_io_->read(0.1);
+  });
+  ROS_INFO("gauge driver '%s' on %s, tare window %.2f s", drivers::gaugeName(channel_), url.c_str(),
+           params_.tare_window_s);
+}
+
+GaugeDriverNode::~GaugeDriverNode() {
+  running_ = false;
+  if (lcm_thread_.joinable()) lcm_thread_.join();
+}
+
+void GaugeDriverNode::onSample(const soilbin_lcm::strain_gauge_sample_t& s, double host_s) {
+  if (s.channel != channel_) return;
+  std::lock_guard<std::mutex> lock(mutex_);
+  ros::Time stamp;
+  if (!health_.accept(static_cast<uint32_t>(s.sequence), s.device_time_us, host_s, stamp)) return;
+  GaugeRaw raw;
+  raw.header.stamp = stamp;
+  raw.header.frame_id = frame_id_;
+  raw.device_time_us = s.device_time_us;
+  raw.sequence = static_cast<uint32_t>(s.sequence);
+  raw.channel = s.channel;
+  raw.raw_counts = s.raw_counts;
+  raw_pub_.publish(raw);
+  recent_.emplace_back(stamp, s.raw_counts);
+  while (!recent_.empty() && (stamp - recent_.front().first).toSec() > 10.0 * params_.tare_window_s + 1.0)
+    recent_.pop_front();
+
+  const auto reading = model_.toSI(s.raw_counts);
+  const bool valid = !reading.saturated && std::isfinite(reading.force_n);
+  if (!valid) health_.countFlagged();
+  if (valid) {
+    geometry_msgs::WrenchStamped w;
+    w.header = raw.header;
+    if (channel_ == drivers::kVerticalPenetrometer) w.wrench.force.z = reading.force_n;  // soil pushes up
+    else w.wrench.force.x = -reading.force_n;  // soil resists the motion along +x
+    force_pub_.publish(w);
+  }
+  if (channel_ != drivers::kSweep) {
+    PenetrationResistance r;
+    r.header = raw.header;
+    r.force_n = reading.force_n;
+    r.projected_area_m2 = daq_.projected_area_m2[channel_];
+    r.resistance_pa = reading.force_n / r.projected_area_m2;
+    if (channel_ == drivers::kHpCone) {
+      r.depth_m = cart_.tool_depth_m;
+      r.displacement_m = cart_.position_m;
+    } else {
+      r.depth_m = cart_.vp_depth_m;
+      r.displacement_m = cart_.vp_depth_m;
+    }
+    r.valid = valid;
+    resistance_pub_.publish(r);
+  }
+}
+
+void GaugeDriverNode::onRunEvent(const RunEvent::ConstPtr& e) {
+  if (e->type != RunEvent::START) return;
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<int32_t> window;
+  for (const auto& [t, c] : recent_)
+    if (t <= e->header.stamp && (e->header.stamp - t).toSec() <= params_.tare_window_s) window.push_back(c);
+  if (window.empty()) {
+    ROS_WARN("gauge %s: no samples in the %.2f s before pass %d started; tare unchanged (%.3f N)",
+             drivers::gaugeName(channel_), params_.tare_window_s, e->pass_id, model_.tareN());
+    return;
+  }
+  model_.tare(window);
+  ROS_INFO("gauge %s: tare %.3f N from %zu samples (pass %d)", drivers::gaugeName(channel_),
+           model_.tareN(), window.size(), e->pass_id);
+}
+
+void GaugeDriverNode::onCartState(const CartState::ConstPtr& s) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  cart_ = *s;
+}
+
+void GaugeDriverNode::publishDiagnostics(const ros::WallTimerEvent&) {
+  diagnostic_msgs::DiagnosticArray a;
+  a.header.stamp = ros::Time::now();
+  std::lock_guard<std::mutex> lock(mutex_);
+  a.status.push_back(health_.status(daq_io_->url()));
+  diag_pub_.publish(a);
+}
+
+}  // namespace soilbin_twin::bridge

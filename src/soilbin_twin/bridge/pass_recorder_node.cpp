@@ -1,0 +1,125 @@
+// SPDX-License-Identifier: MIT
+#include "soilbin_twin/bridge/pass_recorder_node.h"
+
+#include <std_msgs/String.h>
+#include <yaml-cpp/yaml.h>
+
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "soilbin_twin/bridge/params.h"
+
+namespace soilbin_twin::bridge {
+
+PassRecorderNode::PassRecorderNode(ros::NodeHandle nh, ros::NodeHandle pnh) {
+  output_dir_ = requiredParam(pnh, "output_dir");
+  if (!pnh.getParam("topics", topics_) || topics_.empty())
+    throw std::runtime_error("parameter '" + pnh.resolveName("topics") + "' must be a non-empty list of topics");
+  pnh.getParam("config_files", config_files_);
+  pnh.param("preroll_s", preroll_s_, preroll_s_);
+  pnh.param("postroll_s", postroll_s_, postroll_s_);
+  if (!(preroll_s_ >= 0.0 && preroll_s_ <= 60.0))
+    throw std::runtime_error("parameter '" + pnh.resolveName("preroll_s") + "' = " + std::to_string(preroll_s_) +
+                             " is outside [0, 60] s");
+  if (!(postroll_s_ >= 0.0 && postroll_s_ <= 60.0))
+    throw std::runtime_error("parameter '" + pnh.resolveName("postroll_s") + "' = " +
+                             std::to_string(postroll_s_) + " is outside [0, 60] s");
+  for (const auto& f : config_files_)
+    if (!std::filesystem::is_regular_file(f))
+      throw std::runtime_error("parameter '" + pnh.resolveName("config_files") + "' names '" + f +
+                               "', which is not a readable file");
+  std::filesystem::create_directories(output_dir_);
+  for (const auto& t : topics_) {
+    boost::function<void(const ros::MessageEvent<const topic_tools::ShapeShifter>&)> cb =
+        [this, t](const ros::MessageEvent<const topic_tools::ShapeShifter>& e) { onMessage(e, t); };
+    subs_.push_back(nh.subscribe<topic_tools::ShapeShifter>(t, 1000, cb));
+  }
+  event_sub_ = nh.subscribe("/run/events", 20, &PassRecorderNode::onRunEvent, this);
+  close_timer_ = nh.createWallTimer(ros::WallDuration(0.1), &PassRecorderNode::checkClose, this);
+  ROS_INFO("pass recorder: %zu topics into %s (one bag per pass)", topics_.size(), output_dir_.c_str());
+}
+
+PassRecorderNode::~PassRecorderNode() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  closeBag();
+}
+
+void PassRecorderNode::write(const Buffered& b) {
+  bag_->write(b.topic, b.time, b.msg, b.header);
+  ++written_;
+}
+
+void PassRecorderNode::onMessage(const ros::MessageEvent<const topic_tools::ShapeShifter>& event,
+                                 const std::string& topic) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  Buffered b{topic, event.getReceiptTime(), event.getConstMessage(), event.getConnectionHeaderPtr()};
+  if (bag_) {
+    write(b);
+    return;
+  }
+  preroll_.push_back(b);
+  while (!preroll_.empty() && (b.time - preroll_.front().time).toSec() > preroll_s_) preroll_.pop_front();
+}
+
+void PassRecorderNode::openBag(const RunEvent& start) {
+  const std::time_t now = std::time(nullptr);
+  char date[32];
+  std::strftime(date, sizeof(date), "%Y-%m-%d-%H-%M-%S", std::localtime(&now));
+  bag_path_ = output_dir_ + "/" + date + "_" + (start.tool.empty() ? "unknown" : start.tool) + "_pass" +
+              std::to_string(start.pass_id) + ".bag";
+  bag_ = std::make_unique<rosbag::Bag>();
+  bag_->open(bag_path_ + ".active", rosbag::bagmode::Write);
+  // Configuration and calibration used for this pass.
+  YAML::Emitter out;
+  out << YAML::BeginMap;
+  for (const auto& f : config_files_) {
+    std::ifstream in(f);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    out << YAML::Key << f << YAML::Value << YAML::Literal << ss.str();
+  }
+  out << YAML::EndMap;
+  std_msgs::String cfg;
+  cfg.data = out.c_str();
+  const ros::Time t0 = preroll_.empty() ? start.header.stamp : std::min(preroll_.front().time, start.header.stamp);
+  bag_->write("/run/config", t0, cfg);
+  for (const auto& b : preroll_) write(b);
+  preroll_.clear();
+  ROS_INFO("pass recorder: pass %d -> %s", start.pass_id, bag_path_.c_str());
+}
+
+void PassRecorderNode::closeBag() {
+  if (!bag_) return;
+  bag_->close();
+  bag_.reset();
+  std::error_code ec;
+  std::filesystem::rename(bag_path_ + ".active", bag_path_, ec);
+  if (ec) ROS_ERROR("pass recorder: could not rename %s.active: %s", bag_path_.c_str(), ec.message().c_str());
+  ROS_INFO("pass recorder: closed %s (%lu messages)", bag_path_.c_str(), static_cast<unsigned long>(written_));
+  written_ = 0;
+  closing_ = false;
+}
+
+void PassRecorderNode::onRunEvent(const RunEvent::ConstPtr& e) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (e->type == RunEvent::START) {
+    if (bag_) {
+      ROS_WARN("pass recorder: START of pass %d while %s is open; closing it", e->pass_id, bag_path_.c_str());
+      closeBag();
+    }
+    openBag(*e);
+  } else if (e->type == RunEvent::END && bag_) {
+    closing_ = true;
+    close_at_ = ros::Time::now() + ros::Duration(postroll_s_);
+  }
+}
+
+void PassRecorderNode::checkClose(const ros::WallTimerEvent&) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (bag_ && closing_ && ros::Time::now() >= close_at_) closeBag();
+}
+
+}  // namespace soilbin_twin::bridge
