@@ -32,3 +32,7 @@ endif()
 
 add_executable(make_truth_run src/offline/make_truth_run.cpp)
 target_link_libraries(make_truth_run soilbin_core)
+
+soilbin_add_unit_test(bridge_tests
+  SOURCES test/unit/bridge/config_files_test.cpp
+  LIBS soilbin_bridge)

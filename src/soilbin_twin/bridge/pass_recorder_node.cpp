@@ -72,6 +72,9 @@ void PassRecorderNode::openBag(const RunEvent& start) {
               std::to_string(start.pass_id) + ".bag";
   bag_ = std::make_unique<rosbag::Bag>();
   bag_->open(bag_path_ + ".active", rosbag::bagmode::Write);
+  // Small chunks reach the file every few tenths of a second, so a recorder that is
+  // killed loses at most the last chunk (16 KB) of what it had received.
+  bag_->setChunkThreshold(16 * 1024);
   // Configuration and calibration used for this pass.
   YAML::Emitter out;
   out << YAML::BeginMap;

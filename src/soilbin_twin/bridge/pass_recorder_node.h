@@ -21,7 +21,8 @@ namespace soilbin_twin::bridge {
 /// `/run/config` (YAML: file name → content) so a bag carries the configuration and
 /// calibration it was recorded with. The bag is written as `<name>.bag.active` and
 /// renamed to `<name>.bag` when closed; a recorder that is killed leaves the `.active`
-/// file, which `rosbag reindex` repairs (README).
+/// file, which `rosbag reindex` repairs (README); chunks of 16 KB bound what such a kill
+/// can lose.
 /// Bag name: `<output_dir>/<YYYY-MM-DD-HH-MM-SS>_<tool>_pass<id>.bag` (local time of START).
 class PassRecorderNode {
  public:

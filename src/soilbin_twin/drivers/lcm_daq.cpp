@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: MIT
 #include "soilbin_twin/drivers/lcm_daq.h"
 
+#include <cerrno>
 #include <chrono>
+#include <cstring>
 #include <cmath>
 #include <memory>
 #include <stdexcept>
@@ -67,7 +69,8 @@ int LcmDaq::read(double timeout_s) {
     ++n;
     r = lcm_.handleTimeout(0);
   }
-  if (r < 0) throw std::runtime_error("LCM: receive error on '" + url_ + "'");
+  if (r < 0 && errno != EINTR)  // a signal (SIGINT at shutdown) is not an error
+    throw std::runtime_error("LCM: receive error on '" + url_ + "': " + std::strerror(errno));
   return n;
 }
 

@@ -1,0 +1,2 @@
+gauge_driver:
+  tare_window_s: -1.0

@@ -1,0 +1,2 @@
+gauge_driver:
+  tare_window_s: 0.5

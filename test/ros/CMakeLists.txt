@@ -1,0 +1,27 @@
+# SPDX-License-Identifier: MIT
+# ROS integration tests. Each runs in its own network namespace (scripts/lcm_netns.sh)
+# so that LCM multicast stays on a private loopback; exit 77 there means "skipped".
+set(_netns ${PROJECT_SOURCE_DIR}/scripts/lcm_netns.sh)
+set(_env ${CATKIN_DEVEL_PREFIX}/env.sh)
+
+function(soilbin_add_rostest name)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} soilbin_bridge GTest::gtest)
+  add_dependencies(tests ${name})
+  add_test(NAME ros.${name}
+    COMMAND ${_netns} ${PROJECT_SOURCE_DIR}/scripts/run_rostest.sh ${_env} soilbin_twin ${ARGN})
+  set_tests_properties(ros.${name} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 400
+    ENVIRONMENT "ROS_HOME=${CMAKE_BINARY_DIR}/test_ros_home/${name};SOILBIN_NODE_DIR=${CATKIN_DEVEL_PREFIX}/lib/soilbin_twin")
+endfunction()
+
+soilbin_add_rostest(chain_test chain.test)
+soilbin_add_rostest(record_replay_test record_replay.test)
+
+# Hardware side only (LCM, no ROS): the host against the virtual_bin program.
+add_executable(lcm_virtual_bin_test lcm_virtual_bin_test.cpp)
+target_link_libraries(lcm_virtual_bin_test soilbin_drivers GTest::gtest GTest::gtest_main)
+target_compile_definitions(lcm_virtual_bin_test PRIVATE SOILBIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(tests lcm_virtual_bin_test virtual_bin)
+add_test(NAME lcm.virtual_bin_heartbeat COMMAND ${_netns} $<TARGET_FILE:lcm_virtual_bin_test>)
+set_tests_properties(lcm.virtual_bin_heartbeat PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120
+  ENVIRONMENT "SOILBIN_NODE_DIR=${CATKIN_DEVEL_PREFIX}/lib/soilbin_twin")

@@ -1,0 +1,200 @@
+// SPDX-License-Identifier: MIT
+// rostest: virtual bin → LCM → drivers, through launch/virtual_bin.launch.
+#include <geometry_msgs/WrenchStamped.h>
+#include <gtest/gtest.h>
+#include <ros/ros.h>
+#include <sensor_msgs/Imu.h>
+#include <std_srvs/Trigger.h>
+#include <tf2_ros/transform_listener.h>
+
+#include <atomic>
+#include <mutex>
+#include <vector>
+
+#include <soilbin_twin/CartState.h>
+#include <soilbin_twin/PenetrationResistance.h>
+#include <soilbin_twin/RunEvent.h>
+#include <soilbin_twin/RunPass.h>
+
+#include "soilbin_twin/core/truth_run.h"
+
+namespace {
+
+struct Recorder {
+  std::mutex m;
+  std::vector<soilbin_twin::RunEvent> events;
+  std::vector<soilbin_twin::PenetrationResistance> hp;
+  std::vector<soilbin_twin::CartState> cart;
+  std::vector<sensor_msgs::Imu> imu;
+  std::atomic<int> hp_force{0}, sweep_force{0}, vp_force{0}, imu_count{0}, cart_count{0};
+};
+
+Recorder* rec = nullptr;
+
+bool waitFor(const std::function<bool()>& done, double timeout_s) {
+  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(timeout_s);
+  while (ros::ok() && ros::WallTime::now() < end) {
+    if (done()) return true;
+    ros::WallDuration(0.02).sleep();
+  }
+  return done();
+}
+
+int countEvents(uint8_t type) {
+  std::lock_guard<std::mutex> l(rec->m);
+  int n = 0;
+  for (const auto& e : rec->events) n += e.type == type;
+  return n;
+}
+
+soilbin_twin::RunPass::Response runPass(const std::string& tool, double speed, double distance, double depth) {
+  soilbin_twin::RunPass srv;
+  srv.request.tool = tool;
+  srv.request.speed_mps = speed;
+  srv.request.distance_m = distance;
+  srv.request.depth_m = depth;
+  EXPECT_TRUE(ros::service::call("/cart/run_pass", srv));
+  return srv.response;
+}
+
+TEST(Chain, EveryTopicArrivesAtItsRate) {
+  ASSERT_TRUE(ros::service::waitForService("/cart/run_pass", ros::Duration(60)));
+  ASSERT_TRUE(waitFor([] { return rec->imu_count > 0 && rec->hp_force > 0 && rec->cart_count > 0; }, 30));
+  const int hp0 = rec->hp_force, sw0 = rec->sweep_force, vp0 = rec->vp_force, imu0 = rec->imu_count,
+            cart0 = rec->cart_count;
+  ros::WallDuration(4.0).sleep();
+  EXPECT_NEAR((rec->hp_force - hp0) / 4.0, 100.0, 10.0);
+  EXPECT_NEAR((rec->sweep_force - sw0) / 4.0, 100.0, 10.0);
+  EXPECT_NEAR((rec->vp_force - vp0) / 4.0, 100.0, 10.0);
+  EXPECT_NEAR((rec->imu_count - imu0) / 4.0, 150.0, 15.0);
+  EXPECT_NEAR((rec->cart_count - cart0) / 4.0, 100.0, 10.0);
+  std::lock_guard<std::mutex> l(rec->m);
+  ASSERT_FALSE(rec->imu.empty());
+  const auto& m = rec->imu.back();
+  EXPECT_EQ(m.orientation_covariance[0], -1.0);
+  const double g = std::sqrt(m.linear_acceleration.x * m.linear_acceleration.x +
+                             m.linear_acceleration.y * m.linear_acceleration.y +
+                             m.linear_acceleration.z * m.linear_acceleration.z);
+  EXPECT_NEAR(g, 9.81, 0.2);  // at rest: gravity only (plus bias and noise)
+  EXPECT_GT(m.linear_acceleration_covariance[0], 0.0);
+}
+
+TEST(Chain, CommandsOutsideTheLimitsAreRefusedWithTheReason) {
+  auto r = runPass("hp_sweep", 2.0, 1.0, 0.25);
+  EXPECT_FALSE(r.accepted);
+  EXPECT_NE(r.reason.find("speed 2"), std::string::npos) << r.reason;
+  r = runPass("hp", 0.5, 1.0, 0.6);
+  EXPECT_FALSE(r.accepted);
+  EXPECT_NE(r.reason.find("depth"), std::string::npos) << r.reason;
+  r = runPass("plough", 0.5, 1.0, 0.25);
+  EXPECT_FALSE(r.accepted);
+}
+
+TEST(Chain, APassStartsRunsEndsAndFollowsTheTruthRun) {
+  const auto truth = soilbin_twin::core::TruthRun::load(ros::param::param<std::string>("~truth", ""));
+  {
+    std::lock_guard<std::mutex> l(rec->m);
+    rec->hp.clear();
+  }
+  const int starts = countEvents(soilbin_twin::RunEvent::START), ends = countEvents(soilbin_twin::RunEvent::END);
+  const auto r = runPass("hp_sweep", 0.5, 2.0, 0.25);
+  ASSERT_TRUE(r.accepted) << r.reason;
+  ASSERT_TRUE(waitFor([&] { return countEvents(soilbin_twin::RunEvent::END) > ends; }, 30));
+  EXPECT_EQ(countEvents(soilbin_twin::RunEvent::START), starts + 1);
+  std::lock_guard<std::mutex> l(rec->m);
+  EXPECT_EQ(rec->events.back().reason, "end_of_section");
+  EXPECT_EQ(rec->events.back().tool, "hp_sweep");
+  // Cone force against the truth run at the recorded displacement (noise 0.5 N,
+  // encoder 0.1 mm, stamps within a 10 ms cart-state period: slope 3 kN/m × 5 mm).
+  int checked = 0;
+  double worst = 0;
+  for (const auto& s : rec->hp) {
+    if (s.displacement_m < 0.1 || s.displacement_m > 1.9 || !s.valid) continue;
+    const double expected = truth.at("hp_cone_force_n", s.displacement_m);
+    worst = std::max(worst, std::fabs(s.force_n - expected));
+    EXPECT_NEAR(s.resistance_pa, s.force_n / 3.33e-4, 1e-6 * std::fabs(s.resistance_pa) + 1e-9);
+    EXPECT_DOUBLE_EQ(s.depth_m, 0.25);
+    ++checked;
+  }
+  EXPECT_GT(checked, 200);
+  EXPECT_LT(worst, 25.0);
+  ASSERT_FALSE(rec->cart.empty());
+  EXPECT_NEAR(rec->cart.back().position_m, 2.0, 0.01);
+}
+
+TEST(Chain, TfChainsBinCartAndTools) {
+  tf2_ros::Buffer buffer;
+  tf2_ros::TransformListener listener(buffer);
+  const auto t = buffer.lookupTransform("bin", "hp_cone", ros::Time(0), ros::Duration(10));
+  EXPECT_NEAR(t.transform.translation.z, -0.25, 1e-9);
+  EXPECT_NO_THROW(buffer.lookupTransform("bin", "sweep", ros::Time(0), ros::Duration(5)));
+  EXPECT_NO_THROW(buffer.lookupTransform("bin", "vp_cone", ros::Time(0), ros::Duration(5)));
+}
+
+TEST(Chain, EstopStopsThePassAndLatchesUntilReset) {
+  const int ends = countEvents(soilbin_twin::RunEvent::END);
+  ASSERT_TRUE(runPass("hp", 0.8, 3.0, 0.2).accepted);
+  ros::WallDuration(1.0).sleep();
+  std_srvs::Trigger t;
+  ASSERT_TRUE(ros::service::call("/cart/estop", t));
+  ASSERT_TRUE(waitFor([&] { return countEvents(soilbin_twin::RunEvent::END) > ends; }, 10));
+  {
+    std::lock_guard<std::mutex> l(rec->m);
+    EXPECT_EQ(rec->events.back().reason, "estop");
+    EXPECT_LT(rec->cart.back().position_m, 1.5);
+    EXPECT_TRUE(rec->cart.back().estop);
+  }
+  auto r = runPass("hp", 0.5, 0.5, 0.2);
+  EXPECT_FALSE(r.accepted);
+  EXPECT_NE(r.reason.find("e-stop"), std::string::npos) << r.reason;
+  ASSERT_TRUE(ros::service::call("/cart/reset", t));
+  ASSERT_TRUE(waitFor([] {
+    std::lock_guard<std::mutex> l(rec->m);
+    return !rec->cart.back().estop;
+  }, 5));
+  r = runPass("hp", 0.5, 0.3, 0.2);
+  EXPECT_TRUE(r.accepted) << r.reason;
+  EXPECT_TRUE(waitFor([&] { return countEvents(soilbin_twin::RunEvent::END) > ends + 1; }, 15));
+}
+
+}  // namespace
+
+template <typename Msg, typename F>
+ros::Subscriber sub(ros::NodeHandle& nh, const std::string& topic, F f) {
+  return nh.subscribe<Msg>(topic, 1000, boost::function<void(const typename Msg::ConstPtr&)>(f));
+}
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "chain_test");
+  ros::NodeHandle nh;
+  Recorder r;
+  rec = &r;
+  auto s1 = sub<soilbin_twin::RunEvent>(nh, "/run/events", [](const soilbin_twin::RunEvent::ConstPtr& e) {
+    std::lock_guard<std::mutex> l(rec->m);
+    rec->events.push_back(*e);
+  });
+  auto s2 = sub<soilbin_twin::PenetrationResistance>(nh, "/hp/cone/resistance", [](const soilbin_twin::PenetrationResistance::ConstPtr& m) {
+        std::lock_guard<std::mutex> l(rec->m);
+        rec->hp.push_back(*m);
+      });
+  auto s3 = sub<soilbin_twin::CartState>(nh, "/cart/state", [](const soilbin_twin::CartState::ConstPtr& m) {
+    ++rec->cart_count;
+    std::lock_guard<std::mutex> l(rec->m);
+    rec->cart.push_back(*m);
+  });
+  auto s4 = sub<sensor_msgs::Imu>(nh, "/sensor/imu/data_raw", [](const sensor_msgs::Imu::ConstPtr& m) {
+    ++rec->imu_count;
+    std::lock_guard<std::mutex> l(rec->m);
+    if (rec->imu.size() > 100) rec->imu.clear();
+    rec->imu.push_back(*m);
+  });
+  auto s5 = sub<geometry_msgs::WrenchStamped>(nh, "/hp/cone/force", [](const geometry_msgs::WrenchStamped::ConstPtr&) { ++rec->hp_force; });
+  auto s6 = sub<geometry_msgs::WrenchStamped>(nh, "/sweep/force", [](const geometry_msgs::WrenchStamped::ConstPtr&) { ++rec->sweep_force; });
+  auto s7 = sub<geometry_msgs::WrenchStamped>(nh, "/vp/force", [](const geometry_msgs::WrenchStamped::ConstPtr&) { ++rec->vp_force; });
+  ros::AsyncSpinner spinner(2);
+  spinner.start();
+  const int result = RUN_ALL_TESTS();
+  ros::shutdown();
+  return result;
+}
