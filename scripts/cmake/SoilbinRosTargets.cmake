@@ -7,11 +7,12 @@ set(_bridge ${PROJECT_SOURCE_DIR}/src/soilbin_twin/bridge)
 add_library(soilbin_bridge
   ${_bridge}/params.cpp ${_bridge}/stream_health.cpp ${_bridge}/gauge_driver_node.cpp
   ${_bridge}/imu_driver_node.cpp ${_bridge}/cart_driver_node.cpp ${_bridge}/pass_recorder_node.cpp
-  ${_bridge}/pass_bag.cpp)
-target_link_libraries(soilbin_bridge PUBLIC soilbin_drivers ${catkin_LIBRARIES})
+  ${_bridge}/pass_bag.cpp ${_bridge}/msg_conversion.cpp ${_bridge}/fusion_node.cpp
+  ${_bridge}/truth_publisher_node.cpp)
+target_link_libraries(soilbin_bridge PUBLIC soilbin_drivers soilbin_fusion ${catkin_LIBRARIES})
 add_dependencies(soilbin_bridge ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
 
-foreach(node gauge_driver imu_driver cart_driver pass_recorder)
+foreach(node gauge_driver imu_driver cart_driver pass_recorder fusion truth_publisher)
   add_executable(${node}_node src/nodes/${node}_node.cpp)
   target_link_libraries(${node}_node soilbin_bridge)
 endforeach()

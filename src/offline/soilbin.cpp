@@ -9,8 +9,11 @@
 #include <string>
 #include <vector>
 
+#include "soilbin_twin/bridge/msg_conversion.h"
 #include "soilbin_twin/bridge/pass_bag.h"
 #include "soilbin_twin/core/truth_run.h"
+#include "soilbin_twin/fusion/trajectory_fusion.h"
+#include "soilbin_twin/fusion/trajectory_metrics.h"
 
 namespace {
 
@@ -99,8 +102,50 @@ int summary(const std::vector<std::string>& bags, const std::string& truth_path)
   return bad == 0 ? 0 : 1;
 }
 
+int fuse(const std::string& bag, const std::string& config_path, const std::string& truth_path,
+         const std::string& end_position) {
+  namespace fu = soilbin_twin::fusion;
+  const auto config = fu::FusionConfig::loadFile(config_path);
+  const PassRecord rec = soilbin_twin::bridge::readPassBag(bag);
+  const auto [start, end] = rec.passBounds();
+  std::vector<fu::ImuMeasurement> samples;
+  for (const auto& s : rec.imu)
+    if (s.time_s >= start.time_s && s.time_s <= end.time_s) samples.push_back(soilbin_twin::bridge::toImuMeasurement(s));
+  fu::ComputeOptions options;
+  if (!end_position.empty()) {
+    double x, y, z;
+    if (std::sscanf(end_position.c_str(), "%lf,%lf,%lf", &x, &y, &z) != 3)
+      throw std::runtime_error("--end-position-m '" + end_position + "' must be X,Y,Z in metres");
+    options.end_position_m = Eigen::Vector3d(x, y, z);
+  }
+  const auto r = fu::TrajectoryFusion::fuse(samples, config, options);
+  const auto p = r.positions();
+  const Eigen::Vector3d d = r.displacement();
+  std::printf("%s: pass %d, %zu IMU samples in the pass, %zu rests, %zu motions\n", bag.c_str(), start.pass_id,
+              samples.size(), r.rests.size(), r.motions.size());
+  std::printf("  quality %s; gyro bias (%.4f, %.4f, %.4f) rad/s; |g| %.4f m/s^2\n",
+              r.quality() == fu::FusionQuality::kGood ? "good" : r.quality() == fu::FusionQuality::kDegraded ? "degraded" : "unconstrained",
+              r.gyro_bias_radps.x(), r.gyro_bias_radps.y(), r.gyro_bias_radps.z(), r.gravity_mps2);
+  for (const auto& n : r.notes) std::printf("  note: %s\n", n.c_str());
+  std::printf("  displacement (%.4f, %.4f, %.4f) m, path length %.4f m, end (%.4f, %.4f, %.4f) m\n", d.x(), d.y(), d.z(),
+              fu::pathLength(p), p.back().x(), p.back().y(), p.back().z());
+  if (!truth_path.empty()) {
+    const auto truth = TruthRun::load(truth_path);
+    std::vector<Eigen::Vector3d> tp;
+    for (double x : truth.x()) tp.push_back(truth.sensorPosition(x));
+    const Eigen::Vector3d e = p.back() - tp.back();
+    const double len = fu::pathLength(tp);
+    std::printf("  against the truth run: path %.4f m, end error %.1f mm (%.2f %% of path; x %.1f, y %.1f, z %.1f mm), "
+                "mean path deviation %.2f %% (paper metric)\n",
+                len, 1e3 * e.norm(), 100.0 * e.norm() / len, 1e3 * e.x(), 1e3 * e.y(), 1e3 * e.z(),
+                fu::meanPathDeviationPercent(p, tp));
+  }
+  return 0;
+}
+
 int usage() {
-  std::cerr << "usage: soilbin summary BAG... [--truth RUN.yaml]\n";
+  std::cerr << "usage: soilbin summary BAG... [--truth RUN.yaml]\n"
+               "       soilbin fuse BAG [--config FUSION.yaml] [--truth RUN.yaml] [--end-position-m X,Y,Z]\n";
   return 2;
 }
 
@@ -120,6 +165,18 @@ int main(int argc, char** argv) {
       }
       if (bags.empty()) return usage();
       return summary(bags, truth);
+    }
+    if (cmd == "fuse" && argc >= 3) {
+      std::string config = "config/fusion.yaml", truth, end;
+      for (int i = 3; i + 1 < argc; i += 2) {
+        const std::string a = argv[i];
+        if (a == "--config") config = argv[i + 1];
+        else if (a == "--truth") truth = argv[i + 1];
+        else if (a == "--end-position-m") end = argv[i + 1];
+        else return usage();
+      }
+      if ((argc - 3) % 2 != 0) return usage();
+      return fuse(argv[2], config, truth, end);
     }
   } catch (const std::exception& e) {
     std::cerr << "soilbin " << cmd << ": " << e.what() << "\n";

@@ -2,6 +2,7 @@
 // rostest: virtual bin → LCM → drivers, through launch/virtual_bin.launch.
 #include <geometry_msgs/WrenchStamped.h>
 #include <gtest/gtest.h>
+#include <nav_msgs/Path.h>
 #include <ros/ros.h>
 #include <sensor_msgs/Imu.h>
 #include <std_srvs/Trigger.h>
@@ -26,6 +27,7 @@ struct Recorder {
   std::vector<soilbin_twin::PenetrationResistance> hp;
   std::vector<soilbin_twin::CartState> cart;
   std::vector<sensor_msgs::Imu> imu;
+  nav_msgs::Path fusion_path;
   std::atomic<int> hp_force{0}, sweep_force{0}, vp_force{0}, imu_count{0}, cart_count{0};
 };
 
@@ -120,6 +122,18 @@ TEST(Chain, APassStartsRunsEndsAndFollowsTheTruthRun) {
   EXPECT_LT(worst, 25.0);
   ASSERT_FALSE(rec->cart.empty());
   EXPECT_NEAR(rec->cart.back().position_m, 2.0, 0.01);
+  // The fusion node's final path ends where the truth run puts the sensor (paper
+  // sensor: dragged 0.6 m; the fusion reaches a few mm on such passes).
+  const double end_x = rec->cart.back().position_m;
+  rec->m.unlock();
+  ASSERT_TRUE(waitFor([&] {
+    std::lock_guard<std::mutex> l2(rec->m);
+    return !rec->fusion_path.poses.empty() && rec->fusion_path.header.stamp.toSec() >= rec->events.back().header.stamp.toSec() - 0.05;
+  }, 10));
+  rec->m.lock();
+  const auto& p = rec->fusion_path.poses.back().pose.position;
+  const Eigen::Vector3d end = truth.sensorPosition(end_x);
+  EXPECT_LT((Eigen::Vector3d(p.x, p.y, p.z) - end).norm(), 0.03) << p.x << " " << p.y << " " << p.z;
 }
 
 TEST(Chain, TfChainsBinCartAndTools) {
@@ -192,6 +206,10 @@ int main(int argc, char** argv) {
   auto s5 = sub<geometry_msgs::WrenchStamped>(nh, "/hp/cone/force", [](const geometry_msgs::WrenchStamped::ConstPtr&) { ++rec->hp_force; });
   auto s6 = sub<geometry_msgs::WrenchStamped>(nh, "/sweep/force", [](const geometry_msgs::WrenchStamped::ConstPtr&) { ++rec->sweep_force; });
   auto s7 = sub<geometry_msgs::WrenchStamped>(nh, "/vp/force", [](const geometry_msgs::WrenchStamped::ConstPtr&) { ++rec->vp_force; });
+  auto s8 = sub<nav_msgs::Path>(nh, "/fusion/path", [](const nav_msgs::Path::ConstPtr& m) {
+    std::lock_guard<std::mutex> l(rec->m);
+    rec->fusion_path = *m;
+  });
   ros::AsyncSpinner spinner(2);
   spinner.start();
   const int result = RUN_ALL_TESTS();

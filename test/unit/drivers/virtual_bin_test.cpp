@@ -95,6 +95,7 @@ TEST(VirtualBin, PassFollowsTheTruthRunThroughTheGaugeModel) {
     if (g.channel != kHpCone) continue;
     while (s + 1 < sink.states.size() && sink.states[s].device_time_us < g.device_time_us) ++s;
     if (sink.states[s].device_time_us != g.device_time_us) continue;
+    if (sink.states[s].phase == static_cast<int8_t>(sensors::CartPhase::kStopped)) continue;  // tools unloaded
     const double x = sink.states[s].encoder_ticks / config.cart.encoder_ticks_per_m;
     // Tolerance: one count plus the force change over one encoder tick (slope <= 3 kN/m).
     EXPECT_NEAR(hp.toSI(g.raw_counts).force_n, truth.at("hp_cone_force_n", x), 1e-3 + 3000.0 / config.cart.encoder_ticks_per_m);

@@ -1,0 +1,43 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+
+#include <ros/ros.h>
+#include <tf2_ros/transform_broadcaster.h>
+
+#include <mutex>
+
+#include <sensor_msgs/Imu.h>
+#include <soilbin_twin/RunEvent.h>
+
+#include "soilbin_twin/fusion/trajectory_fusion.h"
+
+namespace soilbin_twin::bridge {
+
+/// Trajectory of the buried sensor from its IMU: subscribes `/sensor/imu/data_raw` and
+/// `/run/events`; each START begins a new run, END computes the final path. Publishes
+/// `/fusion/path` (nav_msgs/Path, frame `bin`), `/fusion/pose` (PoseStamped) and TF
+/// `bin → sensor_measured`; while a pass runs, a provisional path every
+/// `provisional_period_s` (flagged by the fusion as kNoFinalRest). Private params:
+/// `config` (config/fusion.yaml), `provisional_period_s` (default 1.0, 0 = off).
+/// Works the same live and on a bag played by replay.launch.
+class FusionNode {
+ public:
+  FusionNode(ros::NodeHandle nh, ros::NodeHandle pnh);
+
+ private:
+  void onImu(const sensor_msgs::Imu::ConstPtr& m);
+  void onEvent(const RunEvent::ConstPtr& e);
+  void onTimer(const ros::WallTimerEvent&);
+  void computeAndPublish(bool final_result);
+
+  fusion::TrajectoryFusion fusion_;
+  std::mutex mutex_;
+  bool in_pass_ = false;
+  double pass_start_s_ = 0.0;
+  ros::Publisher path_pub_, pose_pub_;
+  ros::Subscriber imu_sub_, event_sub_;
+  ros::WallTimer timer_;
+  tf2_ros::TransformBroadcaster tf_;
+};
+
+}  // namespace soilbin_twin::bridge

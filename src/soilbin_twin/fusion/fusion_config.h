@@ -1,0 +1,155 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+
+#include <Eigen/Core>
+
+#include <string>
+#include <vector>
+
+#include "soilbin_twin/core/yaml_config.h"
+
+namespace soilbin_twin::fusion {
+
+/// Input checks applied to every sample before the fusion uses it.
+struct InputConfig {
+  /// Accelerometer full scale [m/s²] (±2 g BNO055-like); 0 = unknown (only driver flags).
+  double accel_range_mps2 = 19.62;
+  /// Gyroscope full scale [rad/s] (125 °/s); 0 = unknown (only driver flags).
+  double gyro_range_radps = 2.181661564992912;
+  /// A sample with any axis at or above this fraction of full scale counts as saturated
+  /// (98 %, as x-io Fusion's overrange detection, FUSION.md §1.1).
+  double saturation_fraction = 0.98;
+  /// A step between consecutive samples longer than this is a gap [s]; a gap inside a
+  /// motion sets QualityFlag::kGapInMotion (the integration still bridges it linearly).
+  double max_gap_s = 0.05;
+  /// A sample older than the newest accepted one by more than this is rejected as a clock
+  /// jump [s]; smaller reorderings are sorted back into place.
+  double reorder_window_s = 0.5;
+  /// Finite samples whose |accel| or |gyro| exceed these are physically impossible for the
+  /// sensor and are dropped as invalid [m/s²], [rad/s].
+  double max_plausible_accel_mps2 = 1000.0;
+  double max_plausible_gyro_radps = 100.0;
+
+  /// Every problem found (empty when valid), each naming its key.
+  std::vector<std::string> validate() const;
+};
+
+/// Rest (zero-velocity) detector, SHOE/VQF style (FUSION.md §1.5, §1.6): a sample is quiet
+/// when, over a centred window, the mean |gyro| is below `gyro_threshold_radps`, the
+/// accelerometer spread sqrt(trace(cov(a))) is below `accel_std_threshold_mps2` and
+/// | |mean a| - g | is below `accel_magnitude_tolerance_mps2`. Quiet runs shorter than
+/// `min_rest_s` are motion; rests are shrunk by `margin_s` at each end (motion widened).
+/// A quiet run after a motion is accepted as a rest only when the speed dead-reckoned since
+/// the previous rest is below `max_entry_speed_mps` and its accelerometer agrees with the
+/// gyro attitude within `max_rest_tilt_rad`, or when it lasts `long_rest_s` or more: a slow
+/// steady drag or a steady push is quiet for the accelerometer but not at rest.
+struct RestDetectorConfig {
+  double window_s = 0.1;                        ///< statistics window [s]
+  double gyro_threshold_radps = 0.0523598775598;  ///< 3 °/s (x-io Fusion's stationary test)
+  double accel_std_threshold_mps2 = 0.15;       ///< accelerometer spread in the window [m/s²]
+  double accel_magnitude_tolerance_mps2 = 0.5;  ///< | |a| - g | [m/s²]
+  double min_rest_s = 0.1;                      ///< shortest rest [s]
+  double margin_s = 0.05;                       ///< trimmed from each end of a rest [s]
+  double min_initial_rest_s = 0.5;              ///< calibration rest needed at the start [s]
+  double max_entry_speed_mps = 0.2;             ///< dead-reckoned speed limit to enter rest [m/s]
+  double long_rest_s = 2.0;                     ///< quiet this long is rest regardless [s]
+  /// A shorter quiet run is a rest only if its accelerometer up agrees with the gyro-carried
+  /// attitude within this angle [rad] (2°): a steady push tilts the accelerometer, not the gyro.
+  double max_rest_tilt_rad = 0.0349065850399;
+  /// Onset trim: rest samples whose window-mean accelerometer (gyro) deviates from the mean of
+  /// their quiet run by more than this are cut off the run's ends; catches a gentle start of
+  /// motion that the spread test misses [m/s²] (≈ 5 mg, 15 σ of a 0.1 s BNO055 mean), [rad/s].
+  double accel_deviation_threshold_mps2 = 0.05;
+  double gyro_deviation_threshold_radps = 0.03;
+  /// Gyro bias and |g| are averaged only over rest samples whose window-mean |gyro| is also
+  /// below this [rad/s] (3 °/s); matters when gyro_threshold_radps is set lax (a foot).
+  double calibration_gyro_threshold_radps = 0.0523598775598;
+
+  /// Every problem found (empty when valid), each naming its key.
+  std::vector<std::string> validate() const;
+};
+
+/// How the gyro bias is modelled over the recording.
+enum class GyroBiasModel {
+  kNone,         ///< no bias removal (diagnostics only)
+  kInitialRest,  ///< mean gyro over the calibration rest, held constant
+  kPerRest,      ///< mean gyro over every rest, interpolated linearly through motions
+};
+
+/// How the tilt (roll/pitch) is corrected from the accelerometer. Only rests are used: the
+/// accelerometer is never trusted while moving (FUSION.md §3: that is worse here).
+enum class TiltCorrection {
+  kNone,     ///< gyro only after the initial alignment
+  kPerRest,  ///< re-level at every rest, spreading the correction linearly over the motion
+};
+
+/// Orientation from the gyroscope.
+struct AttitudeConfig {
+  GyroBiasModel gyro_bias = GyroBiasModel::kPerRest;
+  TiltCorrection tilt_correction = TiltCorrection::kPerRest;
+  double min_bias_rest_s = 0.5;  ///< a rest gives a bias estimate only if at least this long [s]
+  /// A rest at least this long re-levels the attitude fully [s]. A shorter rest of duration
+  /// d removes only the fraction 1 - exp(-d / level_time_constant_s) of the tilt it measures.
+  /// A sensor that truly stops can trust every rest (defaults); a foot in stance is still
+  /// rolling and its mean accelerometer is not gravity alone (on x-io short_walk.csv full
+  /// levelling at 0.2-0.3 s stances leaves a ~1° pitch bias, ~25 mm of height per stride).
+  double min_level_rest_s = 0.05;
+  double level_time_constant_s = 0.01;  ///< [s], see min_level_rest_s
+  /// Heading from the magnetometer at the calibration rest (off by default: the steel tool
+  /// distorts the field). When on, output y points to magnetic north (x east), then
+  /// FrameConfig::initial_yaw_rad applies; without valid samples kNoMagneticHeading is set.
+  bool use_magnetometer = false;
+
+  /// Every problem found (empty when valid), each naming its key.
+  std::vector<std::string> validate() const;
+};
+
+/// Rauch-Tung-Striebel smoother of position and velocity (per axis, FUSION.md §1.5) driven by
+/// the earth-frame acceleration, with zero-velocity updates at rests and an optional known
+/// end position. With white acceleration error and exact zero-velocity updates its velocity
+/// correction within a motion is exactly the linear de-drift of x-io Gait-Tracking.
+struct SmootherConfig {
+  /// White earth-frame acceleration error density [m/s²/√Hz] (noise plus leaked gravity);
+  /// sets the reported position uncertainty.
+  double accel_error_density_mps2_per_sqrt_hz = 0.02;
+  double zupt_velocity_std_mps = 1.0e-4;  ///< zero-velocity update std at rest [m/s]
+  double end_position_std_m = 1.0e-6;     ///< known end position std [m]
+
+  /// Every problem found (empty when valid), each naming its key.
+  std::vector<std::string> validate() const;
+};
+
+/// Where the output frame sits: the sensor's start position in the output (bin) frame and
+/// the heading. Heading is unobservable without the magnetometer: the output x axis is the
+/// sensor x axis at the start projected on the horizontal, then turned by `initial_yaw_rad`
+/// about the vertical (z up, REP-103).
+struct FrameConfig {
+  Eigen::Vector3d initial_position_m = Eigen::Vector3d(1.5, 0.0, -0.2);  ///< middle of the 3 m section, 0.2 m deep (paper) [m]
+  double initial_yaw_rad = 0.0;                                          ///< [rad]
+
+  /// Every problem found (empty when valid), each naming its key.
+  std::vector<std::string> validate() const;
+};
+
+/// All parameters of TrajectoryFusion (config/fusion.yaml, key `fusion`).
+struct FusionConfig {
+  double nominal_gravity_mps2 = 9.80665;  ///< |g| used before calibration [m/s²]
+  double max_motion_s = 10.0;  ///< a longer motion sets QualityFlag::kLongMotion [s]
+  InputConfig input;
+  RestDetectorConfig rest;
+  AttitudeConfig attitude;
+  SmootherConfig smoother;
+  FrameConfig frame;
+
+  /// Every problem found (empty when valid), each naming its key.
+  std::vector<std::string> validate() const;
+  /// Throws core::ConfigError listing every problem when validate() is not empty.
+  void validateOrThrow(const std::string& source) const;
+
+  /// Read the map under `fusion:` (every key optional, defaults above); does not call finish().
+  static FusionConfig load(const core::ConfigNode& fusion_node);
+  /// Read a file whose root has the key `fusion`; strict (unknown keys are errors), validated.
+  static FusionConfig loadFile(const std::string& path);
+};
+
+}  // namespace soilbin_twin::fusion

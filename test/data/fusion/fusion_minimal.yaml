@@ -1,0 +1,3 @@
+# SPDX-License-Identifier: MIT
+# The smallest valid file: every key takes its default.
+fusion: {}
