@@ -37,3 +37,5 @@ target_link_libraries(make_truth_run soilbin_core)
 soilbin_add_unit_test(bridge_tests
   SOURCES test/unit/bridge/config_files_test.cpp
   LIBS soilbin_bridge)
+add_executable(make_tool_meshes src/offline/make_tool_meshes.cpp)
+target_link_libraries(make_tool_meshes soilbin_core)
