@@ -14,6 +14,7 @@
 #include "soilbin_twin/core/truth_run.h"
 #include "soilbin_twin/fusion/trajectory_fusion.h"
 #include "soilbin_twin/fusion/trajectory_metrics.h"
+#include "soilbin_twin/twin/twin_replay.h"
 
 namespace {
 
@@ -143,9 +144,27 @@ int fuse(const std::string& bag, const std::string& config_path, const std::stri
   return 0;
 }
 
+int twinCommand(const std::string& bag, const std::string& scenario, const std::string& out) {
+  namespace tw = soilbin_twin::twin;
+  const auto config = tw::TwinConfig::loadFile(scenario);
+  const PassRecord rec = soilbin_twin::bridge::readPassBag(bag);
+  std::fprintf(stderr, "soilbin twin: %s with %s (bed cache %s)\n", bag.c_str(), scenario.c_str(),
+               config.bed_cache_dir.c_str());
+  const auto run = tw::replayPass(config, rec, [](const tw::TwinProgress& p) {
+    std::fprintf(stderr, "  simulated %.3f / %.3f s (%5.1f %%)  cart x %.3f m  real-time factor %.4f  ETA %.0f s\n",
+                 p.simulated_s, p.total_s, 100.0 * p.fraction, p.cart_bin_x_m, p.real_time_factor, p.eta_s);
+  });
+  run.save(out);
+  std::printf("run record: %s (%zu rows; bed %g spheres, bulk density %.0f kg/m^3, coordination %.2f)\n", out.c_str(),
+              run.x().size(), run.metadata.at("spheres"), run.metadata.at("bulk_density_kg_per_m3"),
+              run.metadata.at("coordination_number"));
+  return 0;
+}
+
 int usage() {
   std::cerr << "usage: soilbin summary BAG... [--truth RUN.yaml]\n"
-               "       soilbin fuse BAG [--config FUSION.yaml] [--truth RUN.yaml] [--end-position-m X,Y,Z]\n";
+               "       soilbin fuse BAG [--config FUSION.yaml] [--truth RUN.yaml] [--end-position-m X,Y,Z]\n"
+               "       soilbin twin BAG --scenario TWIN.yaml --out RUN.yaml\n";
   return 2;
 }
 
@@ -177,6 +196,17 @@ int main(int argc, char** argv) {
       }
       if ((argc - 3) % 2 != 0) return usage();
       return fuse(argv[2], config, truth, end);
+    }
+    if (cmd == "twin" && argc == 7) {
+      std::string scenario, out;
+      for (int i = 3; i + 1 < argc; i += 2) {
+        const std::string a = argv[i];
+        if (a == "--scenario") scenario = argv[i + 1];
+        else if (a == "--out") out = argv[i + 1];
+        else return usage();
+      }
+      if (scenario.empty() || out.empty()) return usage();
+      return twinCommand(argv[2], scenario, out);
     }
   } catch (const std::exception& e) {
     std::cerr << "soilbin " << cmd << ": " << e.what() << "\n";

@@ -17,7 +17,9 @@ TruthRun makeAnalyticTruthRun(const AnalyticTruthSpec& s) {
   run.description = "analytic pass: ramp, steady fluctuating forces, end-wall rise; dragged sensor";
   run.source = "analytic";
   run.tool_depth_m = s.tool_depth_m;
-  std::vector<double> x, hp, sw, sx, sy, sz, qw, qx, qy, qz;
+  std::vector<double> x, hp, sw;
+  std::vector<Eigen::Vector3d> sensor_p;
+  std::vector<Eigen::Quaterniond> sensor_q;
   const int n = static_cast<int>(std::floor(s.length_m / s.row_spacing_m + 1e-9)) + 1;
   for (int i = 0; i < n; ++i) {
     const double xi = i * s.row_spacing_m;
@@ -34,24 +36,13 @@ TruthRun makeAnalyticTruthRun(const AnalyticTruthSpec& s) {
                                                                  s.sensor_travel_m.y() * u,
                                                                  s.sensor_travel_m.z() * (0.8 * u + 0.2 * lift));
     const Eigen::Quaterniond q(Eigen::AngleAxisd(s.sensor_pitch_deg * M_PI / 180.0 * u, Eigen::Vector3d::UnitY()));
-    sx.push_back(p.x());
-    sy.push_back(p.y());
-    sz.push_back(p.z());
-    qw.push_back(q.w());
-    qx.push_back(q.x());
-    qy.push_back(q.y());
-    qz.push_back(q.z());
+    sensor_p.push_back(p);
+    sensor_q.push_back(q);
   }
   run.setPassColumn("x_m", x);
   run.setPassColumn("hp_cone_force_n", hp);
   run.setPassColumn("sweep_force_n", sw);
-  run.setPassColumn("sensor_x_m", sx);
-  run.setPassColumn("sensor_y_m", sy);
-  run.setPassColumn("sensor_z_m", sz);
-  run.setPassColumn("sensor_qw", qw);
-  run.setPassColumn("sensor_qx", qx);
-  run.setPassColumn("sensor_qy", qy);
-  run.setPassColumn("sensor_qz", qz);
+  run.setSensorPoses(sensor_p, sensor_q);
   for (int k = 0; k < s.vp_points; ++k) {
     TruthRun::VpPoint p;
     p.x_m = s.vp_first_x_m + 0.5 * k;

@@ -43,7 +43,7 @@ struct ToolDimensions {
   double vp_cone_angle_deg = 60.0;
   double vp_rod_diameter_m = 0.02;
   double vp_rod_length_m = 0.55;
-  int segments = 32;                   ///< facets around each cone and rod
+  int segments = 12;                   ///< facets around each cone and rod (coarser than a particle: see README)
 };
 
 /// The meshes of one scenario: name → surface. Names: hp_cone, hp_body, sweep, vp_cone, vp_rod.

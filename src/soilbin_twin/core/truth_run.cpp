@@ -186,6 +186,17 @@ void TruthRun::setPassColumn(const std::string& name, std::vector<double> values
   columns_[name] = std::move(values);
 }
 
+void TruthRun::setSensorPoses(const std::vector<Eigen::Vector3d>& p, const std::vector<Eigen::Quaterniond>& q) {
+  if (p.size() != q.size()) throw ConfigError("truth run: sensor positions and orientations differ in count");
+  std::vector<double> c[7];
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double v[7] = {p[i].x(), p[i].y(), p[i].z(), q[i].w(), q[i].x(), q[i].y(), q[i].z()};
+    for (int k = 0; k < 7; ++k) c[k].push_back(v[k]);
+  }
+  const char* names[7] = {"sensor_x_m", "sensor_y_m", "sensor_z_m", "sensor_qw", "sensor_qx", "sensor_qy", "sensor_qz"};
+  for (int k = 0; k < 7; ++k) setPassColumn(names[k], std::move(c[k]));
+}
+
 const std::vector<double>& TruthRun::column(const std::string& name) const {
   if (name == "x_m") return x_m_;
   auto it = columns_.find(name);

@@ -66,6 +66,8 @@ class TruthRun {
   // Building (used by tests and by the DEM twin when it writes a run record).
   void setPassColumn(const std::string& name, std::vector<double> values);
   void addVpPoint(VpPoint p) { vp_points_.push_back(std::move(p)); }
+  /// The seven sensor_* columns from poses (one per row of x_m).
+  void setSensorPoses(const std::vector<Eigen::Vector3d>& positions_m, const std::vector<Eigen::Quaterniond>& orientations);
 
   std::string description, source = "analytic";
   double tool_depth_m = 0.25;

@@ -18,7 +18,7 @@ TEST(Layering, CoreSourcesIncludeNoRosHeaders) {
       R"(|\bROS_(INFO|WARN|ERROR|DEBUG|FATAL)\b)");
   int files = 0;
   std::string offenders;
-  for (const char* area : {"core", "sensors", "drivers", "fusion", "dem", "compare"}) {
+  for (const char* area : {"core", "sensors", "drivers", "fusion", "dem", "compare", "twin"}) {
     const fs::path dir = fs::path(SOILBIN_SOURCE_DIR) / "src/soilbin_twin" / area;
     if (!fs::exists(dir)) continue;
     for (const auto& e : fs::recursive_directory_iterator(dir)) {

@@ -53,11 +53,13 @@ TEST(ToolGeometry, ConesHaveThePapersProjectedAreas) {
   };
   EXPECT_NEAR(projected("hp_cone", 0), 3.33e-4, 0.01 * 3.33e-4);  // 3.33 cm² (paper §2.2)
   EXPECT_NEAR(projected("vp_cone", 2), 38.5e-4, 0.01 * 38.5e-4);  // 38.5 cm² (paper §2.9)
-  // Cone volume πr²h/3 with h = r / tan 30° (60° cone), within the faceting error.
+  // Pyramid over the inscribed n-gon: (n/2) r² sin(2π/n) h / 3, h = r / tan 30° (60° cone).
+  const int segments = ToolDimensions{}.segments;
   for (const auto& [n, soup] : meshes)
     if (n == "hp_cone") {
       const double r = 0.0103, h = r / std::tan(M_PI / 6);
-      EXPECT_NEAR(soup.volume(), M_PI * r * r * h / 3, 0.01 * M_PI * r * r * h / 3);
+      const double v = 0.5 * segments * r * r * std::sin(2 * M_PI / segments) * h / 3;
+      EXPECT_NEAR(soup.volume(), v, 1e-9 * v);
     }
 }
 

@@ -1,0 +1,82 @@
+#!/bin/bash
+# SPDX-License-Identifier: MIT
+# Benchmark of the soilbin DEM engine against Debian's LIGGGHTS on the same scene: the
+# settled 20 000-sphere bed of ../shared/bench/liggghts (in.deposit) with the tine of
+# in.bench_tool pulled at 0.5 m/s, 0.15 m deep, dt = 9.2e-6 s. Our engine runs at 1 and 2
+# OpenMP threads on the very bed LIGGGHTS deposited (bed_xyzr.txt), LIGGGHTS at 1 and 2
+# MPI ranks. Prints particle-steps/s, bytes per particle, the ratio and the tool forces.
+# With BULK=1 it also deposits our own beds at 2900 and 2000 kg/m^3 and prints their bulk
+# density (paper: 1402 and 1009 kg/m^3).
+#
+# Usage: bench/dem/run.sh [NSTEPS=2000] [BUILD_DIR=/tmp/build_dem]
+# The LIGGGHTS deposit (about 5 min) and our beds are cached in $WORK between runs.
+set -euo pipefail
+NSTEPS=${1:-2000}
+BUILD=${2:-/tmp/build_dem}
+REPO=$(cd "$(dirname "$0")/../.." && pwd)
+SHARED=$(cd "$REPO/../shared/bench/liggghts" && pwd)
+WORK=${SOILBIN_BENCH_WORK:-/tmp/soilbin_dem_bench_run}
+BENCH=$BUILD/bench/dem/dem_bench
+[ -x "$BENCH" ] || BENCH=$BUILD/bench_dem/dem_bench  # a build driven from another top level
+[ -x "$BENCH" ] || { echo "build dem_bench first: cmake --build $BUILD --target dem_bench" >&2; exit 1; }
+mkdir -p "$WORK"
+cp "$SHARED"/in.* "$SHARED"/make_stl.py "$WORK"/
+cd "$WORK"
+[ -f tine.stl ] || python3 make_stl.py . > /dev/null
+if [ ! -f bed.restart ]; then
+  echo "LIGGGHTS deposit (once, about 5 min) ..."
+  liggghts -in in.deposit -log log.deposit > out.deposit 2>&1
+fi
+[ -f bed_xyzr.txt ] || liggghts -in in.export_bed -log log.export > out.export 2>&1
+
+loop_rate() {  # log file -> particle-steps/s from "Loop time of T on P procs for S steps with N atoms"
+  grep -a "^Loop time of" "$1" | tail -1 | awk '{printf "%.4g", $12 * $9 / $4}'
+}
+force_stats() {  # file t_col fx_col fz_col t_from t_to -> "mean_fx mean_fz"
+  awk -v tc="$2" -v xc="$3" -v zc="$4" -v a="$5" -v b="$6" \
+    '!/^#/ && NF > 3 { t = $tc; if (t >= a && t <= b) { fx += $xc; fz += $zc; n++ } }
+     END { if (n) printf "%.1f %.1f %d", fx / n, fz / n, n; else printf "nan nan 0" }' "$1"
+}
+
+T_END=$(awk -v n="$NSTEPS" 'BEGIN { printf "%.6f", n * 9.2e-6 }')
+if [ "$NSTEPS" -ge 19600 ]; then TA=0.09; TB=0.18; else TA=$(awk -v t="$T_END" 'BEGIN { printf "%.6f", t / 2 }'); TB=$T_END; fi
+
+declare -A RATE CPU
+echo "1-min load before: $(cut -d' ' -f1 /proc/loadavg) (other jobs on the machine slow both engines)"
+for nt in 1 2; do
+  # PASSIVE: idle OpenMP threads sleep instead of spinning; on this shared 2-core machine a
+  # spinning thread steals the core its partner needs (a 5x slowdown was seen under load)
+  OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-PASSIVE} "$BENCH" --scene "$REPO/config/dem/bench_scene.yaml" --bed-xyzr bed_xyzr.txt --zsurf 0.32 --dt 9.2e-6 --threads $nt \
+    --steps "$NSTEPS" --case tool --force-out force_soilbin_t$nt.txt > out.soilbin_t$nt 2>&1 || { cat out.soilbin_t$nt; exit 1; }
+  RATE[s$nt]=$(grep '^RESULT' out.soilbin_t$nt | sed 's/.*psteps_per_s=\([^ ]*\).*/\1/')
+  CPU[s$nt]=$(grep '^RESULT' out.soilbin_t$nt | sed 's/.*psteps_per_cpu_s=\([^ ]*\).*/\1/')
+  BYTES=$(grep '^RESULT' out.soilbin_t$nt | sed 's/.*bytes_per_particle=\([^ ]*\).*/\1/')
+done
+liggghts -in in.bench_tool -var nsteps "$NSTEPS" -var ffile force_liggghts_np1.txt -log log.lig_np1 > out.lig_np1 2>&1
+mpirun --allow-run-as-root -np 2 liggghts -in in.bench_tool -var nsteps "$NSTEPS" -var ffile force_liggghts_np2.txt \
+  -log log.lig_np2 > out.lig_np2 2>&1
+RATE[l1]=$(loop_rate log.lig_np1)
+RATE[l2]=$(loop_rate log.lig_np2)
+LIG_BYTES=$(grep -a "Memory usage per processor" log.lig_np1 | tail -1 | awk '{printf "%.0f", $(NF-1) * 1048576 / 19910}')
+
+echo "== soilbin DEM vs LIGGGHTS 3.8 (Debian), same bed, tine at 0.5 m/s, $NSTEPS steps, dt 9.2e-6 s =="
+printf "%-28s %14s\n" "engine" "p-steps/s"
+printf "%-28s %14s\n" "soilbin, 1 thread" "${RATE[s1]}" "soilbin, 2 threads" "${RATE[s2]}" \
+  "LIGGGHTS, 1 rank" "${RATE[l1]}" "LIGGGHTS, 2 MPI ranks" "${RATE[l2]}"
+echo "soilbin per CPU-second: 1 thread ${CPU[s1]}, 2 threads ${CPU[s2]} (N x steps / process CPU time)"
+echo "1-min load after: $(cut -d' ' -f1 /proc/loadavg)"
+awk -v a="${RATE[s1]}" -v b="${RATE[l1]}" -v c="${RATE[s2]}" -v d="${RATE[l2]}" \
+  'BEGIN { printf "RATIO 1 thread / 1 rank = %.2f ; 2 threads / 2 ranks = %.2f (goal >= 3)\n", a / b, c / d }'
+echo "bytes per particle: soilbin ${BYTES} (all per-sphere and per-contact arrays, 2 threads); LIGGGHTS ~${LIG_BYTES} ('Memory usage per processor' / atoms, 1 rank)"
+echo "tool force, mean over t = ${TA}-${TB} s (force on the tine, N; draft = -Fx):"
+read -r a b n <<< "$(force_stats force_soilbin_t2.txt 1 3 5 "$TA" "$TB")"
+printf "  %-24s Fx %8s  Fz %8s  (%s samples)\n" "soilbin (2 threads)" "$a" "$b" "$n"
+read -r a b n <<< "$(force_stats force_liggghts_np2.txt 2 4 6 "$TA" "$TB")"
+printf "  %-24s Fx %8s  Fz %8s  (%s samples)\n" "LIGGGHTS (2 ranks)" "$a" "$b" "$n"
+
+if [ "${BULK:-0}" = 1 ]; then
+  echo "== bulk density of our own deposited beds (paper: 1402 at 2900 kg/m^3, 1009 at 2000 kg/m^3) =="
+  for s in bench_scene bench_scene_2000; do
+    "$BENCH" --scene "$REPO/config/dem/$s.yaml" --cache "$WORK/cache" --threads 2 --steps 0 --case bed | grep '^bed:'
+  done
+fi

@@ -1,0 +1,77 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// \file
+/// Extension point for physical effects that add a force to contacts.
+///
+/// How to add an effect (one file plus one registry row, STYLE.md 6):
+///  1. Write `src/soilbin_twin/dem/effects/<name>_effect.cpp` with a class derived from
+///     ContactEffect. Its comment states the formula and its source. `parameters()` lists
+///     every parameter with unit, range and default; `configure()` receives validated values
+///     once before the run; `accumulate()` is called once per time step with *all* touching
+///     contacts of the step as one batch (structure of arrays), so the virtual call stays out
+///     of the inner loop, and adds its force on particle i for each contact.
+///  2. Add `{"<name>", &make<Name>Effect, "<one-line summary>"},` to the table in
+///     `effects/registry.cpp` and declare the factory in `effects/registry.h`.
+///  3. Users enable it in YAML: `dem.effects: [{type: <name>, params: {key: value}}]`;
+///     keys are checked against parameters() (unit suffix, range, unknown keys refused).
+/// The engine builds a batch only when at least one effect is enabled: with no effects the
+/// hot loop does no extra work at all. The engine applies each returned force at the
+/// contact point (force on i, the opposite on j or on the tool body), so Newton's third law
+/// holds by construction; test/unit/dem/all_effects_test.cpp checks every registered effect
+/// for finiteness, zero force without overlap and that it changes a contact.
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "soilbin_twin/core/yaml_config.h"
+#include "soilbin_twin/dem/materials.h"
+
+namespace soilbin_twin::dem {
+
+/// One numeric parameter of an effect.
+struct EffectParameter {
+  std::string name;         ///< YAML key, with its unit suffix
+  std::string description;  ///< meaning and unit
+  core::Range range;        ///< allowed values
+  double default_value = 0.0;
+};
+
+using EffectValues = std::map<std::string, double>;
+
+/// All touching contacts of one time step, structure of arrays. Index c in [0, size).
+struct ContactBatch {
+  size_t size = 0;
+  const int32_t* particle = nullptr;    ///< storage index of particle i
+  const int32_t* material_i = nullptr;  ///< material of i
+  const int32_t* material_j = nullptr;  ///< material of j (particle or geometry)
+  const uint8_t* geometry = nullptr;    ///< 1: j is a wall or tool mesh, 0: a particle
+  const Eigen::Vector3d* normal = nullptr;  ///< unit normal from j to i
+  const double* overlap = nullptr;          ///< [m] > 0
+  const double* r_star = nullptr;           ///< effective radius [m]
+  const Eigen::Vector3d* point = nullptr;   ///< contact point, world [m]
+  const Eigen::Vector3d* v_rel = nullptr;   ///< contact-point velocity of i minus j [m/s]
+};
+
+/// A force term added to the base contact law (see the file comment).
+class ContactEffect {
+ public:
+  virtual ~ContactEffect() = default;
+  virtual std::string type() const = 0;
+  virtual std::vector<EffectParameter> parameters() const = 0;
+  /// Called once with every parameter present (defaults filled in, ranges checked).
+  virtual void configure(const EffectValues& values, const MaterialTable& materials) = 0;
+  /// Adds the effect's force on particle i of each contact to `force[c]` [N].
+  virtual void accumulate(const ContactBatch& batch, Eigen::Vector3d* force) const = 0;
+};
+
+/// Reads `params` (may be absent) of an effect's YAML entry against its parameters(),
+/// fills defaults and calls configure(). Throws core::ConfigError on bad or unknown keys.
+void configureEffect(ContactEffect& effect, const core::ConfigNode& entry,
+                     const MaterialTable& materials);
+
+}  // namespace soilbin_twin::dem

@@ -1,0 +1,50 @@
+// SPDX-License-Identifier: MIT
+#include "soilbin_twin/twin/twin_config.h"
+
+#include <filesystem>
+
+#include "soilbin_twin/core/yaml_config.h"
+
+namespace soilbin_twin::twin {
+namespace fs = std::filesystem;
+
+TwinConfig TwinConfig::loadFile(const std::string& path) {
+  using core::Range;
+  auto root = core::ConfigNode::loadFile(path);
+  auto n = root.child("twin");
+  TwinConfig c;
+  c.source = path;
+  const fs::path base = fs::path(path).parent_path();
+  auto resolve = [&](const std::string& key, const std::string& p) {
+    const fs::path full = fs::path(p).is_absolute() ? fs::path(p) : base / p;
+    if (!fs::is_regular_file(full)) throw n.error(key, "= '" + p + "' is not a readable file (looked for " + full.string() + ")");
+    return full.lexically_normal().string();
+  };
+  c.scene_file = resolve("scene_file", n.text("scene_file"));
+  c.bed_cache_dir = n.text("bed_cache_dir", c.bed_cache_dir);
+  c.tool = n.choice("tool", {"hp", "sweep"});
+  auto meshes = [&](const std::string& key, bool required) {
+    std::vector<std::string> out;
+    if (!required && !n.has(key)) {
+      n.number(key, 0.0, Range::any());  // mark the optional key as read
+      return out;
+    }
+    const YAML::Node list = n.raw(key);
+    if (!list.IsSequence() || (required && list.size() == 0))
+      throw n.error(key, required ? "must be a non-empty list of STL files" : "must be a list of STL files");
+    for (const auto& item : list) out.push_back(resolve(key, item.as<std::string>()));
+    return out;
+  };
+  c.measured_meshes = meshes("measured_meshes", true);
+  c.other_meshes = meshes("other_meshes", false);
+  c.box_start_bin_x_m = n.number("box_start_bin_x_m", Range::closed(-10.0, 10.0));
+  c.tool_start_box_x_m = n.number("tool_start_box_x_m", c.tool_start_box_x_m, Range::closed(0.0, 10.0));
+  c.tool_end_margin_m = n.number("tool_end_margin_m", c.tool_end_margin_m, Range::closed(0.0, 10.0));
+  c.tool_depth_override_m = n.number("tool_depth_override_m", c.tool_depth_override_m, Range::closed(-1.0, 2.0));
+  c.output_period_s = n.number("output_period_s", c.output_period_s, Range::closed(1e-4, 1.0));
+  c.place_sensor = n.boolean("place_sensor", c.place_sensor);
+  root.finish();
+  return c;
+}
+
+}  // namespace soilbin_twin::twin

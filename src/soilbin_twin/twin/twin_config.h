@@ -1,0 +1,36 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace soilbin_twin::twin {
+
+/// One twin scenario (config/twin/*.yaml, section `twin:`): which DEM scene, which tool,
+/// where the DEM box sits along the measured pass.
+///
+/// Frames: the measurement's `bin` frame has x along the bin from the start of the
+/// measuring section, y left, z = 0 at the soil surface. The DEM box has its corner at
+/// the origin; its x = 0 lies at bin x = `box_start_bin_x_m`, its y centre at bin y = 0
+/// and its settled surface at bin z = 0. A box shorter than the pass replays the part of
+/// the pass that crosses it (the paper's 3 × 0.7 × 0.5 m bed replays the whole section).
+struct TwinConfig {
+  std::string source;           ///< the file it came from
+  std::string scene_file;       ///< DEM scene (config/dem/*.yaml), absolute after loading
+  std::string bed_cache_dir = "/tmp/soilbin_twin_beds";  ///< settled beds, keyed by config
+  std::string tool = "hp";      ///< hp (cone + body, with the buried sensor) or sweep
+  std::vector<std::string> measured_meshes;  ///< STL files whose force is the tool's signal
+  std::vector<std::string> other_meshes;     ///< STL files of the same tool (e.g. HP body)
+  double box_start_bin_x_m = 1.2;   ///< bin x of the box's x = 0 [m]
+  double tool_start_box_x_m = 0.03; ///< tool tip x inside the box when the replay starts [m]
+  double tool_end_margin_m = 0.05;  ///< stop this far before the far wall [m]
+  double tool_depth_override_m = -1.0;  ///< >= 0: use instead of the pass's depth [m]
+  double output_period_s = 0.01;    ///< run-record row period [s] (100 Hz like the gauges)
+  bool place_sensor = true;         ///< trench-and-place the displacement sensor
+
+  /// Reads `twin:`; relative paths are taken from the file's folder. Throws
+  /// core::ConfigError naming file, key, value and allowed range.
+  static TwinConfig loadFile(const std::string& path);
+};
+
+}  // namespace soilbin_twin::twin

@@ -1,0 +1,94 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+
+#include <Eigen/Geometry>
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "soilbin_twin/core/pass_record.h"
+#include "soilbin_twin/core/truth_run.h"
+#include "soilbin_twin/dem/bed_builder.h"
+#include "soilbin_twin/dem/scene_config.h"
+#include "soilbin_twin/dem/simulation.h"
+#include "soilbin_twin/twin/twin_config.h"
+
+namespace soilbin_twin::twin {
+
+/// Where a replay stands (for the progress line and the node).
+struct TwinProgress {
+  double simulated_s = 0.0;        ///< simulated time since the tool entered the box [s]
+  double total_s = 0.0;            ///< simulated time the replay needs [s]
+  double fraction = 0.0;           ///< simulated_s / total_s
+  double real_time_factor = 0.0;   ///< simulated seconds per wall second
+  double eta_s = 0.0;              ///< wall seconds left at the current rate
+  double cart_bin_x_m = 0.0;       ///< measured cart position being replayed [m]
+};
+
+/// Replays a measured pass in DEM: the tool follows the measured cart position profile
+/// (not a nominal speed) through the settled bed of the scenario's scene; the result is a
+/// run record in the truth-run format (core::TruthRun), so that a twin run can itself be
+/// played as a measurement by the virtual bin.
+///
+/// Use: `TwinReplay r(config, pass); r.prepare(); while (r.advance()) {...}; r.record();`
+class TwinReplay {
+ public:
+  /// Checks that the pass has what the scenario needs (START/END events, cart samples,
+  /// the scenario's tool) and that it crosses the box; throws std::runtime_error naming
+  /// what is missing.
+  TwinReplay(TwinConfig config, core::PassRecord measured, dem::SceneConfig scene);
+
+  /// Deposits or loads the cached bed, places the sensor, the tool meshes (clearing the
+  /// particles they overlap) and their prescribed motion. Throws when the tool does not
+  /// fit the bed (depth, width) or the time step is unstable.
+  void prepare();
+  /// Advances one output period and records a row; false when the replay is complete.
+  bool advance();
+  TwinProgress progress() const;
+
+  /// The run record so far (bin frame), with metadata: bulk density, coordination number,
+  /// particle count, time step, DEM box placement.
+  core::TruthRun record() const;
+  const dem::BedReport& bed() const { return bed_; }
+  const dem::Simulation& simulation() const { return *sim_; }
+  /// Box → bin frame (translation only).
+  Eigen::Vector3d toBin(const Eigen::Vector3d& box) const { return box + box_to_bin_; }
+  /// Tool mesh indices in the simulation and their STL files.
+  const std::vector<int>& toolMeshes() const { return tool_meshes_; }
+  int sensorClump() const { return sensor_clump_; }
+
+ private:
+  double cartXAt(double pass_time_s) const;
+
+  TwinConfig config_;
+  core::PassRecord measured_;
+  dem::SceneConfig scene_;
+  std::unique_ptr<dem::Simulation> sim_;
+  dem::BedReport bed_;
+  std::vector<int> tool_meshes_;
+  int measured_mesh_count_ = 0;
+  int sensor_clump_ = -1;
+  Eigen::Vector3d box_to_bin_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d tool_start_box_ = Eigen::Vector3d::Zero();
+  double tool_depth_m_ = 0.25;
+  double t_enter_ = 0.0, t_leave_ = 0.0;  // pass times [s] between which the tool is in the box
+  double sim_t0_ = 0.0;                   // simulation time at t_enter_
+  double x_enter_ = 0.0;                  // cart bin x at t_enter_
+  double wall_start_s_ = 0.0;
+  struct Row {
+    double cart_x_m, force_n;
+    Eigen::Vector3d sensor_p;
+    Eigen::Quaterniond sensor_q;
+  };
+  std::vector<Row> rows_;
+};
+
+/// Whole replay from the command line or a test: progress printed through `progress`
+/// (may be empty) every `progress_period_s` of wall time.
+core::TruthRun replayPass(const TwinConfig& config, const core::PassRecord& measured,
+                          const std::function<void(const TwinProgress&)>& progress = {},
+                          double progress_period_s = 5.0);
+
+}  // namespace soilbin_twin::twin
