@@ -8,8 +8,8 @@ dem:
   gravity_m_per_s2: [0.0, 0.0, -9.81]
   neighbor_skin_m: 0.002
   # Soil-sensor contacts are soft (Y = 5.35e5 Pa via min(), K1 = 5 R* Y = 1.3e4 N/m, paper
-  # Table 1): under the HP's push a 30 N contact overlaps 2.3 mm, a third of a soil radius.
-  max_overlap_fraction: 0.6
+  # Table 1): under the HP's push a 50 N contact overlaps 4 mm, 60 % of a soil radius.
+  max_overlap_fraction: 0.9
 bed:
   box_m: [0.32, 0.14, 0.2]
   fill_height_m: 0.15                    # target bed height [m]

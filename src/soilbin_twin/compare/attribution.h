@@ -1,0 +1,146 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+
+#include <Eigen/Core>
+
+#include <string>
+#include <vector>
+
+#include "soilbin_twin/compare/compare_config.h"
+#include "soilbin_twin/compare/metric.h"
+#include "soilbin_twin/compare/resolved_residuals.h"
+
+namespace soilbin_twin::compare {
+
+/// Seed-to-seed noise of the observed residual vector r = measured − baseline.
+/// Bed-to-bed variation is correlated across components (a denser packing raises every
+/// force window at once), so the full covariance is kept, not only its diagonal.
+struct NoiseFloor {
+  Eigen::MatrixXd covariance;  ///< Σ of r, dimensionless², symmetric positive definite
+  Eigen::VectorXd sigma;       ///< sqrt(diag Σ), > 0 everywhere
+  int replicates = 0;
+
+  /// From replicate baseline runs on other bed seeds, all compared with the same
+  /// measurement (same layout): sample covariance S (n − 1) over the components valid in
+  /// every replicate; the measurement is one more bed, so
+  /// Σ = (1 + measurement_variance_ratio)·S + min_sigma²·I (the floor keeps Σ positive
+  /// definite with few replicates). Components invalid in any replicate get min_sigma
+  /// only. Throws when fewer than config.min_replicates are given or the layouts differ.
+  static NoiseFloor fromReplicates(const std::vector<ResidualVector>& replicates,
+                                   const NoiseConfig& config);
+  /// Independent components with the same sigma (synthetic studies): Σ = σ²·I.
+  static NoiseFloor uniform(std::size_t size, double sigma);
+};
+
+/// A candidate effect's fingerprint: s = (d_on − d_off)/φ, the change of the resolved
+/// residual vector per unit of the effect's parameter φ, computed with common random
+/// numbers (same bed, same seed) so the difference is the effect and not the packing.
+struct Fingerprint {
+  std::string effect;       ///< registry name of the effect, e.g. "depth_compaction"
+  std::string parameter;    ///< its parameter, e.g. "density_gradient_per_m"
+  double step = 0.0;        ///< φ used for the finite difference [parameter unit]
+  Eigen::VectorXd s;        ///< per unit φ
+  std::vector<bool> valid;
+
+  /// s = (on − off)/step; components valid where both are. Throws on layout mismatch or a
+  /// zero step.
+  static Fingerprint fromRuns(const std::string& effect, const std::string& parameter, double step,
+                              const ResidualVector& off, const ResidualVector& on);
+};
+
+/// One ranked candidate.
+struct CandidateScore {
+  std::string effect, parameter;
+  /// Score statistic S_k = (s̃ᵀΣ⁻¹r)²/(s̃ᵀΣ⁻¹s̃), ≈ χ²₁ when the effect is absent.
+  double score = 0.0;
+  /// erf(√(S_k/2)) = 1 − p of the score test, in [0, 1).
+  double confidence = 0.0;
+  /// Fraction of the whitened residual norm² this effect explains alone: cos²(s̃_k, r̃).
+  double fraction_alone = 0.0;
+  /// Its share in the joint NNLS fit: a_k s̃_kᵀr̃ / ‖r̃‖² (shares sum to the joint fraction).
+  double fraction_joint = 0.0;
+  /// NNLS amplitude a_k ≥ 0: the parameter value that explains the residual [parameter unit].
+  double amplitude = 0.0;
+  /// s̃_kᵀr̃ > 0: switching the effect on moves the twin towards the measurement.
+  bool helps = false;
+  bool significant = false;  ///< S_k > threshold and helps
+  double threshold = 0.0;    ///< score threshold used: t² (see attributeResidual)
+  bool detectable = true;    ///< ‖s̃_k‖² ≥ min_fingerprint_chi2 (else not testable here)
+  std::vector<std::string> ambiguous_with;  ///< candidates with |cos| > degenerate_cosine
+};
+
+/// Where the remainder that no candidate explains sits.
+struct UnexplainedShape {
+  std::string group;      ///< hp_cpr, sweep, vp_cpr, trajectory
+  double chi2 = 0.0;      ///< Σ of (remainder_i/σ_i)² over the group's components
+  double share = 0.0;     ///< chi2 / total remainder χ²
+  std::string worst_component;  ///< component with the largest |whitened remainder|
+  double worst_sigma = 0.0;     ///< that remainder in noise standard deviations (signed)
+};
+
+enum class Verdict {
+  kNoMissingEffect,   ///< residual within the noise floor, no candidate significant
+  kExplained,         ///< significant candidate(s), remainder within the noise floor
+  kPartlyExplained,   ///< significant candidate(s), remainder still above the noise floor
+  kUnexplained,       ///< residual above the noise floor, no candidate significant
+};
+const char* verdictName(Verdict v);
+
+struct AttributionResult {
+  Verdict verdict = Verdict::kNoMissingEffect;
+  std::vector<CandidateScore> ranking;  ///< by score, descending
+  double residual_chi2 = 0.0;           ///< ‖r̃‖² over the valid components
+  double remainder_chi2 = 0.0;          ///< ‖r̃ − S̃a‖² after the joint NNLS fit
+  int dof = 0;                          ///< valid components (minus projected directions)
+  bool residual_above_noise = false;    ///< global χ² test (Wilson–Hilferty) beyond sigma
+  double explained_fraction = 0.0;      ///< 1 − remainder/residual
+  Eigen::VectorXd remainder;            ///< r − S a in residual units (0 where invalid)
+  std::vector<UnexplainedShape> unexplained;  ///< per group, largest share first
+  std::vector<std::pair<std::string, std::string>> ambiguous_pairs;
+  std::string summary;                  ///< one readable paragraph
+};
+
+/// Attribute the observed residual to candidate effects (PHYSICS.md §5.3).
+///
+/// Method. r = −d_baseline = (measured − baseline)/scale is what the twin lacks; a present
+/// effect k with parameter a_k would add a_k·s_k. With Σ from the noise floor:
+/// 1. whiten with the Cholesky factor Σ = LLᵀ: r̃ = L⁻¹r, s̃_k = L⁻¹s_k, on the components
+///    valid in r and in every fingerprint;
+/// 2. optionally project out what recalibrating base parameters absorbs (columns of
+///    `base_jacobian`, same layout): P = I − J̃(J̃ᵀJ̃)⁻¹J̃ᵀ applied to r̃ and every s̃_k;
+/// 3. score test per candidate S_k = (s̃_kᵀr̃)²/(s̃_kᵀs̃_k) (Rao/Lagrange multiplier, χ²₁
+///    under "effect absent" when Σ is known); significant when s̃_kᵀr̃ > 0 and S_k > t², t
+///    the Student-t quantile with ν = replicates − 1 degrees of freedom at the one-sided
+///    tail probability of `significance_sigma` (Σ estimated from ν + 1 replicates makes
+///    the statistic t-like, not normal; t → sigma as ν → ∞; known Σ: t = sigma). The
+///    quantile is the Cornish–Fisher expansion of t in z (Abramowitz & Stegun 26.7.5);
+///    confidence = erf(√(S_k/2)) is reported as if Σ were known;
+/// 4. joint non-negative least squares min ‖S̃a − r̃‖, a ≥ 0 (Lawson & Hanson 1974,
+///    active set), giving amplitudes, joint shares and the remainder;
+/// 5. global test of r̃ and of the remainder: χ² with dof n through the Wilson–Hilferty
+///    cube-root normal approximation, z = ((χ²/n)^{1/3} − (1 − 2/(9n)))/√(2/(9n)) > sigma;
+/// 6. pairs with |cos(s̃_j, s̃_k)| > degenerate_cosine are ambiguous: the data cannot tell
+///    them apart, whichever ranks first.
+AttributionResult attributeResidual(const ResidualVector& baseline_residual,
+                                    const std::vector<Fingerprint>& fingerprints,
+                                    const NoiseFloor& noise, const AttributionConfig& config,
+                                    const Eigen::MatrixXd& base_jacobian = Eigen::MatrixXd());
+
+/// The ranking and the remainder as flat metrics for MetricArray / the report:
+/// `attribution/<effect>` (measured = score S_k, simulated = NNLS amplitude, error =
+/// 100·fraction_alone [%], unit "1", window = "rank_<n>" or "rank_<n>_ambiguous"), and
+/// `unexplained/<group>` (measured = group χ², simulated = worst remainder in σ, error =
+/// 100·share [%], unit "1", window = its worst component).
+std::vector<Metric> attributionMetrics(const AttributionResult& result);
+
+/// Non-negative least squares min ‖A x − b‖₂ subject to x ≥ 0 (Lawson–Hanson active set).
+Eigen::VectorXd nnls(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, int max_iterations = 500);
+
+/// Student-t quantile with `dof` degrees of freedom at the normal quantile `z`
+/// (Cornish–Fisher expansion, Abramowitz & Stegun 26.7.5; dof <= 0 returns z).
+double studentTQuantile(double z, int dof);
+
+/// Wilson–Hilferty z-score of a χ² value with `dof` degrees of freedom.
+double chi2ZScore(double chi2, int dof);
+
+}  // namespace soilbin_twin::compare

@@ -1,0 +1,111 @@
+// SPDX-License-Identifier: MIT
+#include "soilbin_twin/compare/diagnosis.h"
+
+#include <Eigen/Cholesky>
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "soilbin_twin/compare/resolved_residuals.h"
+
+namespace soilbin_twin::compare {
+
+void DiagnosisPlan::validate(int min_replicates) const {
+  if (candidates.empty()) throw std::invalid_argument("diagnosis: no candidate effects");
+  if (static_cast<int>(replicate_seeds.size()) < min_replicates)
+    throw std::invalid_argument("diagnosis: " + std::to_string(replicate_seeds.size()) + " replicate seeds, " +
+                                std::to_string(min_replicates) + " needed");
+  if (std::find(replicate_seeds.begin(), replicate_seeds.end(), baseline_seed) != replicate_seeds.end())
+    throw std::invalid_argument("diagnosis: a replicate seed equals the baseline seed");
+  for (const auto& c : candidates) {
+    if (!(c.step != 0.0) || !(c.lower < c.upper) || c.step < c.lower || c.step > c.upper)
+      throw std::invalid_argument("diagnosis: candidate " + c.effect + "." + c.parameter +
+                                  " needs a non-zero step inside lower < upper");
+  }
+}
+
+namespace {
+
+std::vector<EnabledEffect> withEffect(std::vector<EnabledEffect> base, const CandidateEffect& c, double value) {
+  for (auto& e : base)
+    if (e.name == c.effect) {
+      e.params[c.parameter] = value;
+      return base;
+    }
+  base.push_back({c.effect, {{c.parameter, value}}});
+  return base;
+}
+
+}  // namespace
+
+double whitenedChi2(const ResidualVector& d, const NoiseFloor& noise) {
+  std::vector<Eigen::Index> use;
+  for (std::size_t i = 0; i < d.size(); ++i)
+    if (d.valid[i]) use.push_back(static_cast<Eigen::Index>(i));
+  const auto m = static_cast<Eigen::Index>(use.size());
+  if (m == 0) throw std::invalid_argument("whitenedChi2: no valid component");
+  if (noise.covariance.rows() != static_cast<Eigen::Index>(d.size()))
+    throw std::invalid_argument("whitenedChi2: noise floor and residual differ in size");
+  Eigen::VectorXd r(m);
+  Eigen::MatrixXd C(m, m);
+  for (Eigen::Index a = 0; a < m; ++a) {
+    r[a] = d.value[use[static_cast<std::size_t>(a)]];
+    for (Eigen::Index b = 0; b < m; ++b)
+      C(a, b) = noise.covariance(use[static_cast<std::size_t>(a)], use[static_cast<std::size_t>(b)]);
+  }
+  const Eigen::LLT<Eigen::MatrixXd> llt(C);
+  if (llt.info() != Eigen::Success) throw std::invalid_argument("whitenedChi2: covariance not positive definite");
+  return llt.matrixL().solve(r).squaredNorm();
+}
+
+DiagnosisResult diagnose(const PassSignals& measured, const TwinRunner& twin, const DiagnosisPlan& plan,
+                         const CompareConfig& config, const std::function<void(const std::string&)>& progress) {
+  if (!twin) throw std::invalid_argument("diagnosis: no twin runner");
+  plan.validate(config.noise.min_replicates);
+  auto say = [&](const std::string& s) {
+    if (progress) progress(s);
+  };
+  DiagnosisResult out;
+  const std::size_t total = 1 + plan.replicate_seeds.size() + plan.candidates.size();
+  auto tag = [&]() { return "[" + std::to_string(out.twin_runs + 1) + "/" + std::to_string(total) + "] "; };
+  say(tag() + "baseline twin, seed " + std::to_string(plan.baseline_seed));
+  out.baseline = resolveResiduals(measured, twin(plan.enabled, plan.baseline_seed), config).residual;
+  ++out.twin_runs;
+  std::vector<ResidualVector> reps;
+  for (unsigned s : plan.replicate_seeds) {
+    say(tag() + "replicate bed, seed " + std::to_string(s));
+    reps.push_back(resolveResiduals(measured, twin(plan.enabled, s), config).residual);
+    ++out.twin_runs;
+  }
+  out.noise = NoiseFloor::fromReplicates(reps, config.noise);
+  for (const auto& c : plan.candidates) {
+    say(tag() + "fingerprint " + c.effect + " " + c.parameter + " = " + std::to_string(c.step));
+    const auto on = resolveResiduals(measured, twin(withEffect(plan.enabled, c, c.step), plan.baseline_seed), config);
+    ++out.twin_runs;
+    out.fingerprints.push_back(Fingerprint::fromRuns(c.effect, c.parameter, c.step, out.baseline, on.residual));
+  }
+  out.attribution = attributeResidual(out.baseline, out.fingerprints, out.noise, config.attribution);
+  say(out.attribution.summary);
+  return out;
+}
+
+EffectCalibration calibrateEffect(const PassSignals& measured, const TwinRunner& twin,
+                                  const CandidateEffect& candidate, const DiagnosisPlan& plan,
+                                  const NoiseFloor& noise, const CompareConfig& config,
+                                  const CalibratorConfig& calibrator, const std::string& log_path) {
+  if (!twin) throw std::invalid_argument("calibrateEffect: no twin runner");
+  Calibrator cal({{candidate.parameter, candidate.lower, candidate.upper, candidate.step}}, calibrator);
+  cal.setLogPath(log_path);
+  EffectCalibration out;
+  out.candidate = candidate;
+  out.calibration = cal.run([&](const std::vector<double>& x) -> std::optional<double> {
+    const auto sim = twin(withEffect(plan.enabled, candidate, x[0]), plan.baseline_seed);
+    return whitenedChi2(resolveResiduals(measured, sim, config).residual, noise);
+  });
+  if (!out.calibration.found)
+    throw std::runtime_error("calibrateEffect: every evaluation of " + candidate.effect + " failed");
+  out.effects = withEffect(plan.enabled, candidate, out.calibration.best_x[0]);
+  return out;
+}
+
+}  // namespace soilbin_twin::compare

@@ -1,0 +1,72 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "soilbin_twin/compare/attribution.h"
+#include "soilbin_twin/compare/calibrator.h"
+#include "soilbin_twin/compare/model_ledger.h"
+#include "soilbin_twin/compare/pass_signals.h"
+
+namespace soilbin_twin::compare {
+
+/// Runs the twin (the DEM, or any stand-in) with `effects` switched on (empty = baseline)
+/// on the bed made from `seed`, and returns its signals. May throw for a failed run.
+using TwinRunner = std::function<PassSignals(const std::vector<EnabledEffect>& effects, unsigned seed)>;
+
+/// One candidate of the effect catalog, probed through one parameter.
+struct CandidateEffect {
+  std::string effect;     ///< registry name
+  std::string parameter;  ///< the parameter probed and calibrated
+  double step = 0.0;      ///< small value used for the fingerprint [parameter unit]
+  double lower = 0.0, upper = 1.0;  ///< calibration bounds [parameter unit]
+};
+
+/// Which runs a diagnosis makes: 1 baseline + replicates + one per candidate, all on
+/// `baseline_seed` except the replicates (common random numbers for the fingerprints).
+struct DiagnosisPlan {
+  unsigned baseline_seed = 1;
+  std::vector<unsigned> replicate_seeds = {2, 3, 4, 5, 6, 7};
+  std::vector<CandidateEffect> candidates;
+  /// Effects already in the model (kept on in every run, e.g. after an earlier round).
+  std::vector<EnabledEffect> enabled;
+  /// Throws std::invalid_argument naming the problem (no candidates, zero step, a
+  /// replicate seed equal to the baseline's, bounds not containing the step).
+  void validate(int min_replicates) const;
+};
+
+struct DiagnosisResult {
+  ResidualVector baseline;            ///< d of the baseline twin
+  NoiseFloor noise;
+  std::vector<Fingerprint> fingerprints;
+  AttributionResult attribution;
+  int twin_runs = 0;                  ///< twin (DEM) evaluations spent
+};
+
+/// Baseline → replicates → fingerprints → attribution (attribution.h). Progress lines go to
+/// `progress` when given.
+DiagnosisResult diagnose(const PassSignals& measured, const TwinRunner& twin, const DiagnosisPlan& plan,
+                         const CompareConfig& config,
+                         const std::function<void(const std::string&)>& progress = {});
+
+struct EffectCalibration {
+  CandidateEffect candidate;
+  CalibrationResult calibration;  ///< best_x[0] is the calibrated parameter
+  std::vector<EnabledEffect> effects;  ///< plan.enabled plus the calibrated candidate
+};
+
+/// Switch `candidate` on and calibrate its parameter on the whitened residual χ²
+/// (rᵀΣ⁻¹r over the valid components, Σ from `noise`) with the Calibrator, starting from
+/// the candidate's step; a failed twin run (exception) is a failed evaluation. `log_path`
+/// ("" = none) makes it resumable.
+EffectCalibration calibrateEffect(const PassSignals& measured, const TwinRunner& twin,
+                                  const CandidateEffect& candidate, const DiagnosisPlan& plan,
+                                  const NoiseFloor& noise, const CompareConfig& config,
+                                  const CalibratorConfig& calibrator, const std::string& log_path = "");
+
+/// rᵀΣ⁻¹r of a residual vector over its valid components.
+double whitenedChi2(const ResidualVector& d, const NoiseFloor& noise);
+
+}  // namespace soilbin_twin::compare

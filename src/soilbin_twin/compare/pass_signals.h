@@ -1,0 +1,59 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+
+#include <Eigen/Core>
+
+#include <string>
+#include <vector>
+
+#include "soilbin_twin/core/pass_record.h"
+#include "soilbin_twin/core/truth_run.h"
+
+namespace soilbin_twin::compare {
+
+/// The signals of one pass set that the comparison works on, in plain SI types; the same
+/// struct holds a measurement (from a PassRecord) or a twin run (from a TruthRun). Frames as
+/// core::TruthRun: bin frame, x along the bin, z up, z = 0 at the soil surface.
+struct PassSignals {
+  /// One vertical-penetrometer push: cone resistance against depth.
+  struct VpCurve {
+    double x_m = 0.0, y_m = 0.0;            ///< push point in the bin frame [m]
+    std::vector<double> depth_m, cpr_pa;    ///< depth below the surface [m], CPR [Pa]
+  };
+
+  std::vector<double> hp_x_m;       ///< HP cone (tool) position along the bin [m]
+  std::vector<double> hp_cpr_pa;    ///< horizontal CPR = cone force / cone area [Pa]
+  std::vector<double> sweep_x_m;    ///< sweep position along the bin [m]
+  std::vector<double> sweep_force_n;///< sweep draught force [N]
+  std::vector<VpCurve> vp;          ///< vertical penetrometer pushes
+  std::vector<double> sensor_cart_x_m;              ///< HP position at each sensor sample [m]
+  std::vector<Eigen::Vector3d> sensor_position_m;   ///< displacement-sensor centre [m]
+
+  bool hasHp() const { return hp_x_m.size() >= 2; }
+  bool hasSweep() const { return sweep_x_m.size() >= 2; }
+  bool hasVp() const { return !vp.empty(); }
+  bool hasTrajectory() const { return sensor_position_m.size() >= 2; }
+
+  /// Throws std::invalid_argument naming the field when lengths disagree or values are not
+  /// finite.
+  void check(const std::string& what) const;
+
+  /// A twin run or analytic truth (TruthRun format): HP CPR = hp_cone_force_n / cone area,
+  /// sweep = sweep_force_n, trajectory = sensor_x/y/z_m against x_m, VP = force / VP area.
+  static PassSignals fromTruthRun(const core::TruthRun& run, double hp_cone_area_m2,
+                                  double vp_cone_area_m2);
+
+  /// A recorded measurement: HP and sweep samples (invalid ones dropped) against their
+  /// cart position, VP samples grouped by the cart's vp_point at their time. The sensor
+  /// trajectory comes from the fusion and is added with setTrajectory().
+  /// CPR is taken from the readings' resistance_pa (force / area when that is 0).
+  static PassSignals fromPassRecord(const core::PassRecord& record, double hp_cone_area_m2,
+                                    double vp_cone_area_m2);
+
+  /// Set the sensor trajectory from fused positions at ROS times `time_s`, mapping each time
+  /// to the HP position by linear interpolation of the record's cart samples.
+  void setTrajectory(const core::PassRecord& record, const std::vector<double>& time_s,
+                     const std::vector<Eigen::Vector3d>& position_m);
+};
+
+}  // namespace soilbin_twin::compare

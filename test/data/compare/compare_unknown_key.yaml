@@ -1,0 +1,4 @@
+# SPDX-License-Identifier: MIT
+compare:
+  pass:
+    steady_start_m: 0.5

@@ -1,0 +1,8 @@
+# SPDX-License-Identifier: MIT
+soilbin_add_unit_test(compare_config_test SOURCES compare_config_test.cpp LIBS soilbin_compare)
+soilbin_add_unit_test(compare_metrics_test SOURCES compare_metrics_test.cpp LIBS soilbin_compare)
+soilbin_add_unit_test(compare_residuals_test SOURCES compare_residuals_test.cpp LIBS soilbin_compare)
+soilbin_add_unit_test(compare_attribution_test SOURCES compare_attribution_test.cpp LIBS soilbin_compare)
+soilbin_add_unit_test(compare_ledger_test SOURCES compare_ledger_test.cpp LIBS soilbin_compare)
+soilbin_add_unit_test(compare_calibrator_test SOURCES compare_calibrator_test.cpp LIBS soilbin_compare)
+soilbin_add_unit_test(compare_pipeline_test SOURCES compare_pipeline_test.cpp LIBS soilbin_compare)

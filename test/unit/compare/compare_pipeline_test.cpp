@@ -1,0 +1,173 @@
+// SPDX-License-Identifier: MIT
+// End-to-end of the comparison chain on data with a hidden effect, with a cheap analytic
+// stand-in for the DEM twin (the DEM itself is tested in test/unit/dem): metrics → resolved
+// residuals → seed-to-seed noise floor → fingerprints with common random numbers →
+// attribution → calibration of the top effect → ledger shows the error fall.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <random>
+
+#include <yaml-cpp/yaml.h>
+
+#include "soilbin_twin/compare/attribution.h"
+#include "soilbin_twin/compare/calibrator.h"
+#include "soilbin_twin/compare/comparison_record.h"
+#include "soilbin_twin/compare/diagnosis.h"
+#include "soilbin_twin/compare/model_ledger.h"
+#include "soilbin_twin/compare/paper_metrics.h"
+#include "soilbin_twin/compare/resolved_residuals.h"
+#include "soilbin_twin/core/analytic_truth.h"
+
+using namespace soilbin_twin::compare;
+
+namespace {
+
+const CompareConfig kCfg;
+const char* kEffects[] = {"depth_compaction", "soil_tool_adhesion", "capillary_cohesion", "rate_damping"};
+
+/// Analytic stand-in for a twin run. Effect parameters (0 = off):
+/// depth_compaction φ_d [1/m]: strength × (1 + φ_d z) (VP curve steepens; HP and sweep at
+/// z = 0.25 m grow by 1 + 0.25 φ_d); soil_tool_adhesion φ_a: draught × (1 + 0.5 φ_a), HP
+/// shaft × (1 + 0.05 φ_a); capillary_cohesion φ_c: VP + φ_c·1.5e5 Pa, HP and sweep
+/// × (1 + 0.4 φ_c), sensor travel × (1 + 0.3 φ_c); rate_damping φ_r: ramp overshoot
+/// × (1 + φ_r (0.5 − x)/0.5) for x < 0.5 m. Seed: the bed — a packing factor N(1, 1 %) on
+/// all forces, sensor travel N(1, 2 %), 3 % white noise per force sample.
+PassSignals toyTwin(const std::map<std::string, double>& phi, unsigned seed) {
+  auto p = [&](const char* k) { return phi.count(k) ? phi.at(k) : 0.0; };
+  soilbin_twin::core::AnalyticTruthSpec spec;
+  spec.row_spacing_m = 0.01;
+  const double pd = p("depth_compaction"), pa = p("soil_tool_adhesion"), pc = p("capillary_cohesion"),
+               pr = p("rate_damping");
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  const double g = 1.0 + 0.01 * n01(rng), travel = 1.0 + 0.02 * n01(rng);
+  spec.sensor_travel_m *= travel * (1.0 + 0.3 * pc);
+  auto s = PassSignals::fromTruthRun(soilbin_twin::core::makeAnalyticTruthRun(spec), kCfg.hp_cone_area_m2,
+                                     kCfg.vp_cone_area_m2);
+  auto ramp = [&](double x) { return x < 0.5 ? 1.0 + pr * (0.5 - x) / 0.5 : 1.0; };
+  for (std::size_t i = 0; i < s.hp_x_m.size(); ++i)
+    s.hp_cpr_pa[i] *= g * (1.0 + 0.25 * pd) * (1.0 + 0.4 * pc) * (1.0 + 0.05 * pa) * ramp(s.hp_x_m[i]) *
+                      (1.0 + 0.03 * n01(rng));
+  for (std::size_t i = 0; i < s.sweep_x_m.size(); ++i)
+    s.sweep_force_n[i] *= g * (1.0 + 0.25 * pd) * (1.0 + 0.4 * pc) * (1.0 + 0.5 * pa) * ramp(s.sweep_x_m[i]) *
+                          (1.0 + 0.03 * n01(rng));
+  for (auto& c : s.vp)
+    for (std::size_t i = 0; i < c.depth_m.size(); ++i)
+      c.cpr_pa[i] = c.cpr_pa[i] * g * (1.0 + pd * c.depth_m[i]) * (1.0 + 0.03 * n01(rng)) + pc * 1.5e5;
+  return s;
+}
+
+/// The toy twin behind the library's TwinRunner interface (one parameter per effect).
+PassSignals runToy(const std::vector<EnabledEffect>& effects, unsigned seed) {
+  std::map<std::string, double> phi;
+  for (const auto& e : effects) phi[e.name] = e.params.at("phi");
+  return toyTwin(phi, seed);
+}
+
+/// Baseline twin on seed 1, replicates on seeds 2..7, fingerprints with step 0.5 on seed 1.
+DiagnosisPlan plan() {
+  DiagnosisPlan p;
+  for (const char* e : kEffects) p.candidates.push_back({e, "phi", 0.5, 0.0, 5.0});
+  return p;
+}
+
+/// Diagnose, calibrate the top effect's parameter on the whitened residual χ² (starting
+/// from the fingerprint step, not from the NNLS estimate) and record v0 and v1 in a ledger.
+void addCalibrateAndCheck(const PassSignals& measured, const std::string& expected, double true_phi,
+                          const std::string& ledger_name) {
+  std::vector<std::string> progress;
+  const auto d = diagnose(measured, runToy, plan(), kCfg, [&](const std::string& s) { progress.push_back(s); });
+  EXPECT_EQ(d.twin_runs, 1 + 6 + 4);
+  EXPECT_EQ(progress.size(), 12u);
+  ASSERT_EQ(d.attribution.ranking.front().effect, expected) << d.attribution.summary;
+  ASSERT_TRUE(d.attribution.ranking.front().significant) << d.attribution.summary;
+  EXPECT_NE(d.attribution.verdict, Verdict::kNoMissingEffect);
+
+  CandidateEffect top;
+  for (const auto& c : plan().candidates)
+    if (c.effect == expected) top = c;
+  CalibratorConfig cc;
+  cc.max_evaluations = 30;
+  cc.xtol_rel = 1e-4;
+  const auto cal = calibrateEffect(measured, runToy, top, plan(), d.noise, kCfg, cc);
+  const auto& res = cal.calibration;
+  ASSERT_TRUE(res.found);
+  // Stated tolerance: the parameter is recovered within 10 %.
+  EXPECT_NEAR(res.best_x[0], true_phi, 0.10 * true_phi) << expected;
+  ASSERT_EQ(cal.effects.size(), 1u);
+  EXPECT_EQ(cal.effects[0].name, expected);
+  EXPECT_LT(res.best_value, whitenedChi2(d.baseline, d.noise));
+
+  const auto before = computePaperMetrics(measured, runToy({}, 1), kCfg);
+  const auto after = computePaperMetrics(measured, runToy(cal.effects, 1), kCfg);
+  EXPECT_LE(after.average_deviation_pct, 0.5 * before.average_deviation_pct)
+      << "before " << before.average_deviation_pct << " %, after " << after.average_deviation_pct << " %";
+
+  const std::string path = "/tmp/soilbin_compare_test_" + ledger_name;
+  std::remove(path.c_str());
+  auto ledger = ModelLedger::open(path);
+  ledger.append({"v0", "", "baseline", {}, {}, before.metrics, d.twin_runs});
+  ledger.append({"v1", "v0", "+" + expected + " calibrated", cal.effects, {}, after.metrics, res.objective_calls});
+  const auto h = ModelLedger::open(path).errorHistory("average_deviation");
+  ASSERT_EQ(h.size(), 2u);
+  EXPECT_LT(h[1].second, h[0].second);
+}
+
+}  // namespace
+
+TEST(ComparePipeline, HiddenDepthCompactionIsFoundCalibratedAndTheErrorFalls) {
+  addCalibrateAndCheck(toyTwin({{"depth_compaction", 2.0}}, 99), "depth_compaction", 2.0, "ledger_compaction.yaml");
+}
+
+TEST(ComparePipeline, HiddenSoilToolAdhesionIsFoundCalibratedAndTheErrorFalls) {
+  addCalibrateAndCheck(toyTwin({{"soil_tool_adhesion", 0.6}}, 98), "soil_tool_adhesion", 0.6, "ledger_adhesion.yaml");
+}
+
+TEST(ComparePipeline, NegativeControlBaselineOnAnotherSeedShowsNoMissingEffect) {
+  const auto d = diagnose(toyTwin({}, 77), runToy, plan(), kCfg);
+  EXPECT_EQ(d.attribution.verdict, Verdict::kNoMissingEffect) << d.attribution.summary;
+  for (const auto& c : d.attribution.ranking) EXPECT_FALSE(c.significant) << c.effect << " " << c.score;
+}
+
+TEST(ComparePipeline, FailedTwinRunsAreHandledAndBadPlansRefused) {
+  const auto measured = toyTwin({{"depth_compaction", 2.0}}, 99);
+  const auto d = diagnose(measured, runToy, plan(), kCfg);
+  // Every third twin run "blows up": the calibration penalises them and still converges.
+  int runs = 0;
+  auto fragile = [&runs](const std::vector<EnabledEffect>& e, unsigned seed) {
+    if (++runs % 3 == 0) throw std::runtime_error("DEM blew up: particles left the bin");
+    return runToy(e, seed);
+  };
+  CalibratorConfig cc;
+  cc.max_evaluations = 30;
+  const auto cal = calibrateEffect(measured, fragile, plan().candidates[0], plan(), d.noise, kCfg, cc);
+  EXPECT_GT(cal.calibration.failed, 0);
+  EXPECT_NEAR(cal.calibration.best_x[0], 2.0, 0.2);
+  EXPECT_EQ(cal.calibration.failed, runs / 3);
+  auto bad = plan();
+  bad.replicate_seeds = {1, 2, 3};
+  EXPECT_THROW(diagnose(measured, runToy, bad, kCfg), std::invalid_argument);
+  bad = plan();
+  bad.candidates[0].step = 0.0;
+  EXPECT_THROW(diagnose(measured, runToy, bad, kCfg), std::invalid_argument);
+}
+
+TEST(ComparePipeline, ComparisonRecordIsReadableYaml) {
+  const auto measured = toyTwin({{"depth_compaction", 2.0}}, 99);
+  const auto twin = toyTwin({}, 1);
+  ComparisonRecord rec{"v0", computePaperMetrics(measured, twin, kCfg), resolveResiduals(measured, twin, kCfg),
+                       diagnose(measured, runToy, plan(), kCfg).attribution};
+  const std::string path = "/tmp/soilbin_compare_test_record.yaml";
+  rec.save(path);
+  const YAML::Node y = YAML::LoadFile(path);
+  EXPECT_EQ(y["format"].as<std::string>(), "soilbin_comparison");
+  EXPECT_EQ(y["residual"]["names"].size(), ResidualLayout(kCfg).size());
+  EXPECT_EQ(y["residual"]["value"].size(), ResidualLayout(kCfg).size());
+  EXPECT_EQ(y["metrics"].size(), rec.paper.metrics.size() + rec.resolved.metrics.size());
+  EXPECT_EQ(y["attribution"]["ranking"][0]["effect"].as<std::string>(), "depth_compaction");
+  EXPECT_TRUE(y["attribution"]["ranking"][0]["significant"].as<bool>());
+  EXPECT_NEAR(y["phases_m"]["push_end"].as<double>(), rec.resolved.phases.push_end_m, 1e-9);
+}
