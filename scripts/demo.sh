@@ -1,9 +1,11 @@
 #!/bin/bash
 # SPDX-License-Identifier: MIT
-# The main job (make demo). Until the DEM twin lands it runs the measurement chain:
-# virtual bin -> LCM -> drivers -> one rosbag per pass (record.launch), for an
-# HP + sweep pass and a vertical-penetrometer pass, then prints what was recorded and
-# how it compares with the truth run the virtual bin played.
+# The main job (make demo): the measurement chain (virtual bin -> LCM -> drivers -> one
+# rosbag per pass with record.launch) for an HP + sweep pass and a vertical-penetrometer
+# pass; what was recorded and how it compares with the truth run the virtual bin played;
+# the buried sensor's trajectory fused from the IMU; the DEM twin replaying the HP pass on
+# a small bed; the paper's metrics, measurement vs twin. The diagnosis loop (which effect
+# is missing, calibrate, the error falls) is the next step of the project.
 #   scripts/demo.sh [BUILD_DIR]     (output in BUILD_DIR/demo)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -57,5 +59,13 @@ step "recorded passes (rosbag info)"
 for b in "$OUT"/bags/*.bag; do rosbag info "$b" | sed -n '1,8p'; echo; done
 step "what the bags hold, compared with the truth run ($TRUTH)"
 "$BIN/soilbin" summary "$OUT"/bags/*.bag --truth "$TRUTH"
+HP_BAG=$(ls "$OUT"/bags/*_hp_sweep_pass*.bag | head -1)
+step "trajectory of the buried sensor, fused from the IMU of $HP_BAG"
+"$BIN/soilbin" fuse "$HP_BAG" --truth "$TRUTH"
+step "DEM twin: the HP pass replayed on a small bed (config/twin/hp_small.yaml; the first run deposits the bed, about 2 min)"
+"$BIN/soilbin" twin "$HP_BAG" --scenario config/twin/hp_small.yaml --out "$OUT/twin_hp_small.yaml"
+step "the paper's metrics, measurement vs twin (the measurement is the analytic truth run at 0.25 m depth, the twin an uncalibrated 0.15 m deep bed: large errors are expected)"
+"$BIN/soilbin" compare "$HP_BAG" --twin "$OUT/twin_hp_small.yaml" --config config/twin/compare_small.yaml
 echo
 echo "bags: $OUT_ABS/bags   (replay: roslaunch soilbin_twin replay.launch bag:=<bag>)"
+echo "twin run record: $OUT_ABS/twin_hp_small.yaml"

@@ -21,10 +21,7 @@ add_executable(run_pass src/offline/run_pass.cpp)
 target_link_libraries(run_pass soilbin_bridge)
 add_executable(soilbin src/offline/soilbin.cpp)
 target_link_libraries(soilbin soilbin_bridge)
-if(TARGET soilbin_twin_replay)
-  target_link_libraries(soilbin soilbin_twin_replay)
-  target_compile_definitions(soilbin PRIVATE SOILBIN_HAVE_TWIN=1)
-endif()
+target_link_libraries(soilbin soilbin_twin_replay soilbin_compare)
 
 # Hardware side: plain LCM program, no ROS.
 add_executable(virtual_bin src/offline/virtual_bin_main.cpp)

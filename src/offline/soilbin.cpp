@@ -14,6 +14,9 @@
 #include "soilbin_twin/core/truth_run.h"
 #include "soilbin_twin/fusion/trajectory_fusion.h"
 #include "soilbin_twin/fusion/trajectory_metrics.h"
+#include "soilbin_twin/compare/compare_config.h"
+#include "soilbin_twin/compare/paper_metrics.h"
+#include "soilbin_twin/compare/pass_signals.h"
 #include "soilbin_twin/twin/twin_replay.h"
 
 namespace {
@@ -161,10 +164,39 @@ int twinCommand(const std::string& bag, const std::string& scenario, const std::
   return 0;
 }
 
+int compareCommand(const std::string& bag, const std::string& twin_path, const std::string& config_path,
+                   const std::string& fusion_path) {
+  namespace cmp = soilbin_twin::compare;
+  namespace fu = soilbin_twin::fusion;
+  const auto cfg = cmp::CompareConfig::loadFile(config_path);
+  const PassRecord rec = soilbin_twin::bridge::readPassBag(bag);
+  auto measured = cmp::PassSignals::fromPassRecord(rec, cfg.hp_cone_area_m2, cfg.vp_cone_area_m2);
+  // The measured trajectory is the fusion of the bag's IMU samples over the pass.
+  const auto [start, end] = rec.passBounds();
+  std::vector<fu::ImuMeasurement> samples;
+  for (const auto& s : rec.imu)
+    if (s.time_s >= start.time_s && s.time_s <= end.time_s) samples.push_back(soilbin_twin::bridge::toImuMeasurement(s));
+  if (!samples.empty()) {
+    const auto fused = fu::TrajectoryFusion::fuse(samples, fu::FusionConfig::loadFile(fusion_path));
+    std::vector<double> t;
+    for (const auto& p : fused.points) t.push_back(p.time_s);
+    measured.setTrajectory(rec, t, fused.positions());
+  }
+  const auto twin = TruthRun::load(twin_path);
+  const auto simulated = cmp::PassSignals::fromTruthRun(twin, cfg.hp_cone_area_m2, cfg.vp_cone_area_m2);
+  const auto m = cmp::computePaperMetrics(measured, simulated, cfg);
+  std::printf("%-36s %14s %14s %10s  %-8s %s\n", "metric", "measured", "twin", "error %", "unit", "window");
+  for (const auto& x : m.metrics)
+    std::printf("%-36s %14.5g %14.5g %10.2f  %-8s %s\n", x.name.c_str(), x.measured, x.simulated, x.error,
+                x.unit.c_str(), x.window.c_str());
+  return 0;
+}
+
 int usage() {
   std::cerr << "usage: soilbin summary BAG... [--truth RUN.yaml]\n"
                "       soilbin fuse BAG [--config FUSION.yaml] [--truth RUN.yaml] [--end-position-m X,Y,Z]\n"
-               "       soilbin twin BAG --scenario TWIN.yaml --out RUN.yaml\n";
+               "       soilbin twin BAG --scenario TWIN.yaml --out RUN.yaml\n"
+               "       soilbin compare BAG --twin RUN.yaml [--config COMPARE.yaml] [--fusion FUSION.yaml]\n";
   return 2;
 }
 
@@ -207,6 +239,18 @@ int main(int argc, char** argv) {
       }
       if (scenario.empty() || out.empty()) return usage();
       return twinCommand(argv[2], scenario, out);
+    }
+    if (cmd == "compare" && argc >= 5 && (argc - 3) % 2 == 0) {
+      std::string twin, config = "config/compare.yaml", fusion = "config/fusion.yaml";
+      for (int i = 3; i + 1 < argc; i += 2) {
+        const std::string a = argv[i];
+        if (a == "--twin") twin = argv[i + 1];
+        else if (a == "--config") config = argv[i + 1];
+        else if (a == "--fusion") fusion = argv[i + 1];
+        else return usage();
+      }
+      if (twin.empty()) return usage();
+      return compareCommand(argv[2], twin, config, fusion);
     }
   } catch (const std::exception& e) {
     std::cerr << "soilbin " << cmd << ": " << e.what() << "\n";
