@@ -66,8 +66,12 @@ int main(int argc, char** argv) {
     return 1;
   }
   pass_id = std::stoi(srv.response.reason.substr(srv.response.reason.rfind(' ') + 1));
-  std::cout << "run_pass: " << srv.response.reason << " (" << srv.request.tool << ", " << srv.request.speed_mps
-            << " m/s, " << srv.request.distance_m << " m, depth " << srv.request.depth_m << " m)" << std::endl;
+  if (srv.request.tool == "vp")
+    std::cout << "run_pass: " << srv.response.reason << " (vp, push " << srv.request.speed_mps << " m/s to "
+              << srv.request.depth_m << " m at every point)" << std::endl;
+  else
+    std::cout << "run_pass: " << srv.response.reason << " (" << srv.request.tool << ", " << srv.request.speed_mps
+              << " m/s, " << srv.request.distance_m << " m, depth " << srv.request.depth_m << " m)" << std::endl;
   const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(timeout_s);
   while (ros::ok() && end_status < 0 && ros::WallTime::now() < deadline) ros::WallDuration(0.05).sleep();
   if (end_status < 0) {

@@ -145,11 +145,11 @@ bool TwinReplay::advance() {
 TwinProgress TwinReplay::progress() const {
   TwinProgress p;
   p.total_s = t_leave_ - t_enter_;
-  p.simulated_s = sim_ ? sim_->time() - sim_t0_ : 0.0;
+  p.simulated_s = sim_ ? std::min(p.total_s, sim_->time() - sim_t0_) : 0.0;
   p.fraction = p.total_s > 0 ? std::min(1.0, p.simulated_s / p.total_s) : 0.0;
   const double wall = wallNow() - wall_start_s_;
   p.real_time_factor = wall > 0 ? p.simulated_s / wall : 0.0;
-  p.eta_s = p.real_time_factor > 0 ? (p.total_s - p.simulated_s) / p.real_time_factor : 0.0;
+  p.eta_s = p.real_time_factor > 0 ? std::max(0.0, p.total_s - p.simulated_s) / p.real_time_factor : 0.0;
   p.cart_bin_x_m = rows_.empty() ? x_enter_ : rows_.back().cart_x_m;
   return p;
 }
