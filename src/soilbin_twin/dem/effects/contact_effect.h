@@ -17,7 +17,7 @@
 /// The engine builds a batch only when at least one effect is enabled: with no effects the
 /// hot loop does no extra work at all. The engine applies each returned force at the
 /// contact point (force on i, the opposite on j or on the tool body), so Newton's third law
-/// holds by construction; test/unit/dem/all_effects_test.cpp checks every registered effect
+/// holds by construction; test/unit/dem/effects_test.cpp checks every registered effect
 /// for finiteness, zero force without overlap and that it changes a contact.
 
 #include <Eigen/Core>
