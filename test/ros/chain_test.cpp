@@ -28,6 +28,8 @@ struct Recorder {
   std::vector<soilbin_twin::CartState> cart;
   std::vector<sensor_msgs::Imu> imu;
   nav_msgs::Path fusion_path;
+  int fusion_paths = 0;           // /fusion/path messages received
+  int fusion_paths_at_end = 0;    // ... when the last END event arrived
   std::atomic<int> hp_force{0}, sweep_force{0}, vp_force{0}, imu_count{0}, cart_count{0};
 };
 
@@ -103,34 +105,37 @@ TEST(Chain, APassStartsRunsEndsAndFollowsTheTruthRun) {
   ASSERT_TRUE(r.accepted) << r.reason;
   ASSERT_TRUE(waitFor([&] { return countEvents(soilbin_twin::RunEvent::END) > ends; }, 30));
   EXPECT_EQ(countEvents(soilbin_twin::RunEvent::START), starts + 1);
-  std::lock_guard<std::mutex> l(rec->m);
-  EXPECT_EQ(rec->events.back().reason, "end_of_section");
-  EXPECT_EQ(rec->events.back().tool, "hp_sweep");
-  // Cone force against the truth run at the recorded displacement (noise 0.5 N,
-  // encoder 0.1 mm, stamps within a 10 ms cart-state period: slope 3 kN/m × 5 mm).
-  int checked = 0;
-  double worst = 0;
-  for (const auto& s : rec->hp) {
-    if (s.displacement_m < 0.1 || s.displacement_m > 1.9 || !s.valid) continue;
-    const double expected = truth.at("hp_cone_force_n", s.displacement_m);
-    worst = std::max(worst, std::fabs(s.force_n - expected));
-    EXPECT_NEAR(s.resistance_pa, s.force_n / 3.33e-4, 1e-6 * std::fabs(s.resistance_pa) + 1e-9);
-    EXPECT_DOUBLE_EQ(s.depth_m, 0.25);
-    ++checked;
+  double end_x = 0.0;
+  {
+    std::lock_guard<std::mutex> l(rec->m);
+    EXPECT_EQ(rec->events.back().reason, "end_of_section");
+    EXPECT_EQ(rec->events.back().tool, "hp_sweep");
+    // Cone force against the truth run at the recorded displacement (noise 0.5 N,
+    // encoder 0.1 mm, stamps within a 10 ms cart-state period: slope 3 kN/m × 5 mm).
+    int checked = 0;
+    double worst = 0;
+    for (const auto& s : rec->hp) {
+      if (s.displacement_m < 0.1 || s.displacement_m > 1.9 || !s.valid) continue;
+      const double expected = truth.at("hp_cone_force_n", s.displacement_m);
+      worst = std::max(worst, std::fabs(s.force_n - expected));
+      EXPECT_NEAR(s.resistance_pa, s.force_n / 3.33e-4, 1e-6 * std::fabs(s.resistance_pa) + 1e-9);
+      EXPECT_DOUBLE_EQ(s.depth_m, 0.25);
+      ++checked;
+    }
+    EXPECT_GT(checked, 200);
+    EXPECT_LT(worst, 25.0);
+    ASSERT_FALSE(rec->cart.empty());
+    end_x = rec->cart.back().position_m;
+    EXPECT_NEAR(end_x, 2.0, 0.01);
   }
-  EXPECT_GT(checked, 200);
-  EXPECT_LT(worst, 25.0);
-  ASSERT_FALSE(rec->cart.empty());
-  EXPECT_NEAR(rec->cart.back().position_m, 2.0, 0.01);
-  // The fusion node's final path ends where the truth run puts the sensor (paper
-  // sensor: dragged 0.6 m; the fusion reaches a few mm on such passes).
-  const double end_x = rec->cart.back().position_m;
-  rec->m.unlock();
+  // The fusion node's final path (the first one published after END; earlier ones are
+  // provisional) ends where the truth run puts the sensor (dragged 0.6 m; the fusion
+  // reaches a few mm on such passes).
   ASSERT_TRUE(waitFor([&] {
-    std::lock_guard<std::mutex> l2(rec->m);
-    return !rec->fusion_path.poses.empty() && rec->fusion_path.header.stamp.toSec() >= rec->events.back().header.stamp.toSec() - 0.05;
+    std::lock_guard<std::mutex> l(rec->m);
+    return rec->fusion_paths > rec->fusion_paths_at_end;
   }, 10));
-  rec->m.lock();
+  std::lock_guard<std::mutex> l(rec->m);
   const auto& p = rec->fusion_path.poses.back().pose.position;
   const Eigen::Vector3d end = truth.sensorPosition(end_x);
   EXPECT_LT((Eigen::Vector3d(p.x, p.y, p.z) - end).norm(), 0.03) << p.x << " " << p.y << " " << p.z;
@@ -187,6 +192,7 @@ int main(int argc, char** argv) {
   auto s1 = sub<soilbin_twin::RunEvent>(nh, "/run/events", [](const soilbin_twin::RunEvent::ConstPtr& e) {
     std::lock_guard<std::mutex> l(rec->m);
     rec->events.push_back(*e);
+    if (e->type == soilbin_twin::RunEvent::END) rec->fusion_paths_at_end = rec->fusion_paths;
   });
   auto s2 = sub<soilbin_twin::PenetrationResistance>(nh, "/hp/cone/resistance", [](const soilbin_twin::PenetrationResistance::ConstPtr& m) {
         std::lock_guard<std::mutex> l(rec->m);
@@ -209,6 +215,7 @@ int main(int argc, char** argv) {
   auto s8 = sub<nav_msgs::Path>(nh, "/fusion/path", [](const nav_msgs::Path::ConstPtr& m) {
     std::lock_guard<std::mutex> l(rec->m);
     rec->fusion_path = *m;
+    ++rec->fusion_paths;
   });
   ros::AsyncSpinner spinner(2);
   spinner.start();

@@ -14,6 +14,10 @@ FusionNode::FusionNode(ros::NodeHandle nh, ros::NodeHandle pnh)
     : fusion_(fusion::FusionConfig::loadFile(requiredParam(pnh, "config"))) {
   double period_s = 1.0;
   pnh.param("provisional_period_s", period_s, period_s);
+  pnh.param("final_rest_s", final_rest_s_, final_rest_s_);
+  if (!(final_rest_s_ >= 0.0 && final_rest_s_ <= 30.0))
+    throw std::runtime_error("parameter '" + pnh.resolveName("final_rest_s") + "' = " +
+                             std::to_string(final_rest_s_) + " is outside [0, 30] s");
   if (!(period_s >= 0.0 && period_s <= 60.0))
     throw std::runtime_error("parameter '" + pnh.resolveName("provisional_period_s") + "' = " +
                              std::to_string(period_s) + " is outside [0, 60] s");
@@ -21,31 +25,47 @@ FusionNode::FusionNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   pose_pub_ = nh.advertise<geometry_msgs::PoseStamped>("/fusion/pose", 10);
   imu_sub_ = nh.subscribe("/sensor/imu/data_raw", 2000, &FusionNode::onImu, this);
   event_sub_ = nh.subscribe("/run/events", 20, &FusionNode::onEvent, this);
-  if (period_s > 0) timer_ = nh.createWallTimer(ros::WallDuration(period_s), &FusionNode::onTimer, this);
+  timer_ = nh.createWallTimer(ros::WallDuration(period_s > 0 ? std::min(period_s, 0.2) : 0.2), &FusionNode::onTimer, this);
+  provisional_period_s_ = period_s;
 }
 
 void FusionNode::onImu(const sensor_msgs::Imu::ConstPtr& m) {
   std::lock_guard<std::mutex> lock(mutex_);
-  if (!in_pass_) return;
+  if (!in_pass_ && !final_pending_) return;
   fusion_.addSample(toImuMeasurement(*m));
+  if (final_pending_ && m->header.stamp.toSec() >= final_at_s_) {
+    final_pending_ = false;
+    computeAndPublish(true);
+  }
 }
 
 void FusionNode::onEvent(const RunEvent::ConstPtr& e) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (e->type == RunEvent::START) {
+    if (final_pending_) computeAndPublish(true);  // the previous pass ends here
     fusion_.reset();
     in_pass_ = true;
-    pass_start_s_ = e->header.stamp.toSec();
+    final_pending_ = false;
     ROS_INFO("fusion: pass %d started", e->pass_id);
   } else if (e->type == RunEvent::END && in_pass_) {
     in_pass_ = false;
-    computeAndPublish(true);
+    final_pending_ = true;
+    final_at_s_ = e->header.stamp.toSec() + final_rest_s_;
+    final_deadline_ = ros::WallTime::now() + ros::WallDuration(final_rest_s_ + 2.0);
   }
 }
 
 void FusionNode::onTimer(const ros::WallTimerEvent&) {
   std::lock_guard<std::mutex> lock(mutex_);
-  if (in_pass_) computeAndPublish(false);
+  const ros::WallTime now = ros::WallTime::now();
+  if (final_pending_ && now >= final_deadline_) {  // the samples stopped before final_rest_s
+    final_pending_ = false;
+    computeAndPublish(true);
+  }
+  if (in_pass_ && provisional_period_s_ > 0 && now >= next_provisional_) {
+    next_provisional_ = now + ros::WallDuration(provisional_period_s_);
+    computeAndPublish(false);
+  }
 }
 
 void FusionNode::computeAndPublish(bool final_result) {

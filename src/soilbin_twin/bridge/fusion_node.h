@@ -17,8 +17,12 @@ namespace soilbin_twin::bridge {
 /// `/run/events`; each START begins a new run, END computes the final path. Publishes
 /// `/fusion/path` (nav_msgs/Path, frame `bin`), `/fusion/pose` (PoseStamped) and TF
 /// `bin → sensor_measured`; while a pass runs, a provisional path every
-/// `provisional_period_s` (flagged by the fusion as kNoFinalRest). Private params:
-/// `config` (config/fusion.yaml), `provisional_period_s` (default 1.0, 0 = off).
+/// `provisional_period_s` (flagged by the fusion as kNoFinalRest). The final path is
+/// computed `final_rest_s` after END (by the sample stamps, so also on a replayed bag),
+/// because the sensor's rest after the cart stops is what removes the velocity drift; if
+/// the samples stop earlier, 2 s of wall time after END. Private params: `config`
+/// (config/fusion.yaml), `provisional_period_s` (default 1.0, 0 = off), `final_rest_s`
+/// (default 1.0).
 /// Works the same live and on a bag played by replay.launch.
 class FusionNode {
  public:
@@ -33,7 +37,12 @@ class FusionNode {
   fusion::TrajectoryFusion fusion_;
   std::mutex mutex_;
   bool in_pass_ = false;
-  double pass_start_s_ = 0.0;
+  bool final_pending_ = false;
+  double final_at_s_ = 0.0;        // sample stamp that triggers the final compute
+  ros::WallTime final_deadline_;   // wall-time fallback
+  double final_rest_s_ = 1.0;
+  double provisional_period_s_ = 1.0;
+  ros::WallTime next_provisional_;
   ros::Publisher path_pub_, pose_pub_;
   ros::Subscriber imu_sub_, event_sub_;
   ros::WallTimer timer_;
