@@ -30,7 +30,13 @@
   <depend>eigen</depend>
   <depend>yaml-cpp</depend>
   <depend>lcm</depend>
+  <depend>rviz</depend>
+  <depend>pluginlib</depend>
 
   <test_depend>rostest</test_depend>
   <test_depend>gtest</test_depend>
+
+  <export>
+    <rviz plugin="${prefix}/plugin_description.xml"/>
+  </export>
 </package>

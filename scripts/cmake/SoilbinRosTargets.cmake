@@ -27,6 +27,25 @@ target_link_libraries(soilbin soilbin_twin_replay soilbin_compare)
 add_executable(virtual_bin src/offline/virtual_bin_main.cpp)
 target_link_libraries(virtual_bin soilbin_drivers)
 
+# DEM twin node (offline replay of a bag) and its rviz markers.
+add_library(soilbin_twin_bridge ${_bridge}/twin_node.cpp ${_bridge}/twin_markers.cpp)
+target_link_libraries(soilbin_twin_bridge PUBLIC soilbin_bridge soilbin_twin_replay)
+add_executable(twin_node src/nodes/twin_node.cpp)
+target_link_libraries(twin_node soilbin_twin_bridge)
+
+# rviz panel plugin soilbin_twin/MetricsPanel (plugin_description.xml, exported in package.xml).
+find_package(rviz QUIET)
+find_package(Qt5 QUIET COMPONENTS Widgets)
+if(rviz_FOUND AND Qt5Widgets_FOUND)
+  add_library(soilbin_twin_rviz SHARED ${_bridge}/rviz/metrics_panel.cpp ${_bridge}/rviz/metrics_panel.h)
+  set_target_properties(soilbin_twin_rviz PROPERTIES AUTOMOC ON)
+  target_include_directories(soilbin_twin_rviz PRIVATE ${rviz_INCLUDE_DIRS} ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(soilbin_twin_rviz ${rviz_LIBRARIES} Qt5::Widgets ${catkin_LIBRARIES})
+  add_dependencies(soilbin_twin_rviz ${PROJECT_NAME}_generate_messages_cpp)
+else()
+  message(WARNING "rviz or Qt5Widgets not found: the soilbin_twin/MetricsPanel plugin is not built")
+endif()
+
 # ROS integration tests (test/ros/CMakeLists.txt).
 if(EXISTS ${PROJECT_SOURCE_DIR}/test/ros/CMakeLists.txt)
   add_subdirectory(test/ros)

@@ -25,3 +25,18 @@ add_dependencies(tests lcm_virtual_bin_test virtual_bin)
 add_test(NAME lcm.virtual_bin_heartbeat COMMAND ${_netns} $<TARGET_FILE:lcm_virtual_bin_test>)
 set_tests_properties(lcm.virtual_bin_heartbeat PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120
   ENVIRONMENT "SOILBIN_NODE_DIR=${CATKIN_DEVEL_PREFIX}/lib/soilbin_twin")
+
+# DEM twin in rviz under Xvfb: screenshot pixel counts (twin_rviz_test.sh); the image is kept
+# in ${CMAKE_BINARY_DIR}/test_artefacts/twin_rviz.png. twin_rviz_test writes its synthetic bag.
+if(TARGET twin_node)
+  add_executable(twin_rviz_test twin_rviz_test.cpp)
+  target_link_libraries(twin_rviz_test soilbin_bridge)
+  add_dependencies(tests twin_rviz_test twin_node)
+  if(TARGET soilbin_twin_rviz)
+    add_dependencies(tests soilbin_twin_rviz)
+  endif()
+  add_test(NAME ros.twin_rviz_test
+    COMMAND ${_netns} ${CMAKE_CURRENT_SOURCE_DIR}/twin_rviz_test.sh ${_env} $<TARGET_FILE:twin_rviz_test> ${CMAKE_BINARY_DIR})
+  set_tests_properties(ros.twin_rviz_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 400
+    ENVIRONMENT "ROS_HOME=${CMAKE_BINARY_DIR}/test_ros_home/twin_rviz_test")
+endif()

@@ -3,6 +3,7 @@
 
 #include <ros/ros.h>
 
+#include <cstdio>
 #include <exception>
 
 namespace soilbin_twin::bridge {
@@ -18,7 +19,8 @@ int runNode(int argc, char** argv, const char* name, int spinner_threads = 2) {
     spinner.start();
     ros::waitForShutdown();
   } catch (const std::exception& e) {
-    ROS_FATAL("%s: %s", name, e.what());
+    // stderr directly: once the node's handles are gone rosconsole may already be closed.
+    std::fprintf(stderr, "[FATAL] %s: %s\n", name, e.what());
     return 1;
   }
   return 0;

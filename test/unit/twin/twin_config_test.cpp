@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "soilbin_twin/compare/compare_config.h"
 #include "soilbin_twin/core/yaml_config.h"
 #include "soilbin_twin/dem/scene_config.h"
 #include "soilbin_twin/twin/twin_config.h"
@@ -17,7 +18,11 @@ TEST(TwinConfig, ShippedScenariosLoadAndTheirScenesToo) {
   int n = 0;
   for (const auto& e : fs::directory_iterator(fs::path(SOILBIN_SOURCE_DIR) / "config/twin")) {
     const std::string name = e.path().filename().string();
-    if (name.find("scene") != std::string::npos) continue;
+    if (name.find("scene") != std::string::npos) continue;  // DEM scenes: loaded below through their scenario
+    if (name.rfind("compare_", 0) == 0) {                    // comparison windows of a scenario
+      EXPECT_NO_THROW(compare::CompareConfig::loadFile(e.path().string())) << name;
+      continue;
+    }
     const auto c = TwinConfig::loadFile(e.path().string());
     EXPECT_NO_THROW(dem::loadSceneConfig(c.scene_file)) << name;
     EXPECT_FALSE(c.measured_meshes.empty());

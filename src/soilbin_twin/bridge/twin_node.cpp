@@ -1,0 +1,321 @@
+// SPDX-License-Identifier: MIT
+#include "soilbin_twin/bridge/twin_node.h"
+
+#include <geometry_msgs/TransformStamped.h>
+#include <soilbin_twin/MetricArray.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "soilbin_twin/bridge/msg_conversion.h"
+#include "soilbin_twin/bridge/params.h"
+#include "soilbin_twin/bridge/pass_bag.h"
+#include "soilbin_twin/dem/scene_config.h"
+#include "soilbin_twin/fusion/trajectory_fusion.h"
+
+namespace soilbin_twin::bridge {
+
+namespace {
+
+double rangedParam(const ros::NodeHandle& pnh, const std::string& name, double value, double lo, double hi,
+                   const char* unit) {
+  pnh.param(name, value, value);
+  if (!(value >= lo && value <= hi))
+    throw std::runtime_error("parameter '" + pnh.resolveName(name) + "' = " + std::to_string(value) +
+                             " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "] " + unit);
+  return value;
+}
+
+geometry_msgs::TransformStamped transform(const ros::Time& stamp, const std::string& child, const Eigen::Vector3d& p,
+                                          const Eigen::Quaterniond& q) {
+  geometry_msgs::TransformStamped t;
+  t.header.stamp = stamp;
+  t.header.frame_id = "bin";
+  t.child_frame_id = child;
+  t.transform.translation.x = p.x();
+  t.transform.translation.y = p.y();
+  t.transform.translation.z = p.z();
+  t.transform.rotation.w = q.w();
+  t.transform.rotation.x = q.x();
+  t.transform.rotation.y = q.y();
+  t.transform.rotation.z = q.z();
+  return t;
+}
+
+Metric metric(const std::string& name, double measured, double simulated, const std::string& unit,
+              const std::string& window) {
+  Metric m;
+  m.name = name;
+  m.measured = measured;
+  m.simulated = simulated;
+  m.error = std::isfinite(measured) && std::abs(measured) > 0 ? 100.0 * (simulated - measured) / measured
+                                                                : std::numeric_limits<double>::quiet_NaN();
+  m.unit = unit;
+  m.window = window;
+  return m;
+}
+
+double wallNow() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+}  // namespace
+
+TwinNode::TwinNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh) {
+  try {
+    start(nh, pnh);
+  } catch (const std::exception& e) {
+    // Log here, while the node handles live: once they are destroyed ros::shutdown() has
+    // closed the console, and runNode's own message would be lost.
+    ROS_FATAL("twin: refusing to start: %s", e.what());
+    throw;
+  }
+}
+
+void TwinNode::start(ros::NodeHandle nh, ros::NodeHandle pnh) {
+  pnh.param("live", live_, false);
+  const std::string bag = live_ ? std::string() : requiredParam(pnh, "bag");
+  const std::string scenario = requiredParam(pnh, "scenario");
+  pnh.param<std::string>("out", out_, "");
+  std::string fusion_config;
+  pnh.param<std::string>("fusion_config", fusion_config, "");
+  snapshot_period_s_ = rangedParam(pnh, "snapshot_period_s", 0.5, 0.05, 60.0, "s");
+  progress_period_s_ = rangedParam(pnh, "progress_period_s", 5.0, 0.1, 600.0, "s");
+  hp_cone_area_m2_ = rangedParam(pnh, "hp_cone_area_m2", 3.33e-4, 1e-6, 1.0, "m^2");
+  pnh.param("exit_when_done", exit_when_done_, false);
+  TwinMarkerConfig mc;
+  pnh.param("max_particles_shown", mc.max_particles_shown, mc.max_particles_shown);
+  pnh.param("speed_scale_mps", mc.speed_scale_mps, mc.speed_scale_mps);
+  pnh.param("tracer_half_width_m", mc.tracer_half_width_m, mc.tracer_half_width_m);
+  pnh.param("section_view", mc.section_view, mc.section_view);
+  pnh.param("section_y_m", mc.section_y_m, mc.section_y_m);
+  markers_ = std::make_unique<TwinMarkers>(mc);
+
+  config_ = twin::TwinConfig::loadFile(scenario);
+  mesh_files_ = config_.measured_meshes;
+  measured_mesh_count_ = static_cast<int>(config_.measured_meshes.size());
+  mesh_files_.insert(mesh_files_.end(), config_.other_meshes.begin(), config_.other_meshes.end());
+  particles_pub_ = nh.advertise<visualization_msgs::MarkerArray>("/twin/particles", 1, true);
+  tools_pub_ = nh.advertise<visualization_msgs::MarkerArray>("/twin/tools", 1, true);
+  path_pub_ = nh.advertise<nav_msgs::Path>("/twin/sensor_path", 1, true);
+  metrics_pub_ = nh.advertise<MetricArray>("/twin/metrics", 1, true);
+  if (live_) {
+    // Live: collect the pass between its run events; the fusion node publishes /fusion/path.
+    subs_.push_back(nh.subscribe("/run/events", 20, &TwinNode::onEvent, this));
+    subs_.push_back(nh.subscribe("/cart/state", 2000, &TwinNode::onCart, this));
+    subs_.push_back(nh.subscribe("/hp/cone/resistance", 2000, &TwinNode::onCone, this));
+    ROS_INFO("twin: live, waiting for a pass on /run/events (scenario %s)", scenario.c_str());
+    return;
+  }
+  measured_ = readPassBag(bag);
+  ROS_INFO("twin: %s with %s (bed cache %s); preparing the bed", bag.c_str(), scenario.c_str(),
+           config_.bed_cache_dir.c_str());
+  prepareReplay();
+  if (!fusion_config.empty()) {
+    measured_path_pub_ = nh.advertise<nav_msgs::Path>("/fusion/path", 1, true);
+    publishMeasuredPath(fusion_config);
+  }
+  worker_ = std::thread([this] { run(); });
+}
+
+void TwinNode::prepareReplay() {
+  replay_ = std::make_unique<twin::TwinReplay>(config_, measured_, dem::loadSceneConfig(config_.scene_file));
+  replay_->prepare();
+  const int tracers = markers_->markTracers(*replay_);
+  ROS_INFO("twin: bed of %d spheres ready (bulk density %.0f kg/m^3, coordination %.2f), %d tracers",
+           replay_->simulation().sphereCount(), replay_->bed().bulk_density_kg_per_m3,
+           replay_->bed().coordination_number, tracers);
+  if (replay_->sensorClump() >= 0)
+    sensor_start_bin_ = replay_->toBin(replay_->simulation().clumpState(replay_->sensorClump()).position);
+  x_first_m_ = replay_->progress().cart_bin_x_m;
+  sensor_path_ = nav_msgs::Path();
+  sensor_path_.header.frame_id = "bin";
+  force_sum_n_ = 0.0;
+  force_rows_ = 0;
+}
+
+void TwinNode::onEvent(const RunEvent::ConstPtr& e) {
+  std::lock_guard<std::mutex> lock(live_mutex_);
+  const core::PassRecord::Event ev{e->header.stamp.toSec(), e->type, e->pass_id, e->tool, e->reason,
+                                   e->speed_mps, e->distance_m, e->depth_m};
+  if (e->type == RunEvent::START) {
+    if (busy_) {
+      ROS_WARN("twin: pass %d started while the twin still replays the previous one; it is not replayed", e->pass_id);
+      return;
+    }
+    live_pass_ = core::PassRecord();
+    live_pass_.source = "live pass " + std::to_string(e->pass_id);
+    live_pass_.events.push_back(ev);
+    in_pass_ = true;
+  } else if (e->type == RunEvent::END && in_pass_) {
+    in_pass_ = false;
+    live_pass_.events.push_back(ev);
+    if (worker_.joinable()) worker_.join();  // the previous replay has finished (busy_ false)
+    measured_ = live_pass_;
+    busy_ = true;
+    worker_ = std::thread([this] {
+      try {
+        prepareReplay();
+        run();
+      } catch (const std::exception& ex) {
+        ROS_ERROR("twin: %s not replayed: %s", measured_.source.c_str(), ex.what());
+      }
+      busy_ = false;
+    });
+  }
+}
+
+void TwinNode::onCart(const CartState::ConstPtr& c) {
+  std::lock_guard<std::mutex> lock(live_mutex_);
+  if (in_pass_)
+    live_pass_.cart.push_back({c->header.stamp.toSec(), c->position_m, c->velocity_mps, c->tool_depth_m,
+                               c->vp_depth_m, c->vp_point});
+}
+
+void TwinNode::onCone(const PenetrationResistance::ConstPtr& r) {
+  std::lock_guard<std::mutex> lock(live_mutex_);
+  if (in_pass_)
+    live_pass_.hp_cone.push_back({r->header.stamp.toSec(), r->force_n, r->depth_m, r->displacement_m,
+                                  r->resistance_pa, static_cast<bool>(r->valid)});
+}
+
+TwinNode::~TwinNode() {
+  if (worker_.joinable()) worker_.join();
+}
+
+void TwinNode::publishMeasuredPath(const std::string& fusion_config) {
+  const auto config = fusion::FusionConfig::loadFile(fusion_config);
+  const auto [start, end] = measured_.passBounds();
+  std::vector<fusion::ImuMeasurement> samples;
+  for (const auto& s : measured_.imu)
+    if (s.time_s >= start.time_s && s.time_s <= end.time_s) samples.push_back(toImuMeasurement(s));
+  if (samples.empty()) throw std::runtime_error("twin: " + measured_.source + " has no IMU samples in the pass");
+  const auto r = fusion::TrajectoryFusion::fuse(samples, config);
+  measured_path_pub_.publish(toPath(r, "bin"));
+  ROS_INFO("twin: measured sensor path fused from %zu IMU samples (%zu points) on /fusion/path", samples.size(),
+           r.points.size());
+}
+
+double TwinNode::measuredConeForceMean(double x_from_m, double x_to_m) const {
+  const auto& c = measured_.cart;
+  double sum = 0.0;
+  int n = 0;
+  size_t j = 0;
+  for (const auto& f : measured_.hp_cone) {
+    if (!f.valid) continue;
+    while (j + 1 < c.size() && c[j + 1].time_s < f.time_s) ++j;
+    if (j + 1 >= c.size() || c[j].time_s > f.time_s) continue;
+    const double a = (f.time_s - c[j].time_s) / std::max(1e-12, c[j + 1].time_s - c[j].time_s);
+    const double x = c[j].position_m + a * (c[j + 1].position_m - c[j].position_m);
+    if (x >= x_from_m && x <= x_to_m) {
+      sum += f.force_n;
+      ++n;
+    }
+  }
+  return n > 0 ? sum / n : std::numeric_limits<double>::quiet_NaN();
+}
+
+void TwinNode::run() {
+  double next_snapshot = 0.0, next_progress = wallNow() + progress_period_s_;
+  bool done = false;
+  try {
+    while (ros::ok()) {
+      if (!done) {
+        done = !replay_->advance();
+        if (!done) {
+          // Force on the measured meshes, resisting the +x motion (as in the run record).
+          const auto& sim = replay_->simulation();
+          double f = 0.0;
+          for (int k = 0; k < measured_mesh_count_; ++k) f += -sim.meshForce(replay_->toolMeshes()[k]).x();
+          force_sum_n_ += f;
+          ++force_rows_;
+          if (replay_->sensorClump() >= 0) {
+            const auto s = sim.clumpState(replay_->sensorClump());
+            geometry_msgs::PoseStamped p;
+            p.header.frame_id = "bin";
+            p.header.stamp = ros::Time::now();
+            const Eigen::Vector3d q = replay_->toBin(s.position);
+            p.pose.position.x = q.x();
+            p.pose.position.y = q.y();
+            p.pose.position.z = q.z();
+            p.pose.orientation.w = s.orientation.w();
+            p.pose.orientation.x = s.orientation.x();
+            p.pose.orientation.y = s.orientation.y();
+            p.pose.orientation.z = s.orientation.z();
+            sensor_path_.poses.push_back(p);
+          }
+        }
+        const auto pr = replay_->progress();
+        if (done || wallNow() >= next_progress) {
+          ROS_INFO("twin: simulated %.3f / %.3f s (%5.1f %%)  cart x %.3f m  real-time factor %.4f  ETA %.0f s",
+                   pr.simulated_s, pr.total_s, 100.0 * pr.fraction, pr.cart_bin_x_m, pr.real_time_factor, pr.eta_s);
+          next_progress = wallNow() + progress_period_s_;
+        }
+        if (done) {
+          if (!out_.empty()) {
+            const auto run = replay_->record();
+            run.save(out_);
+            ROS_INFO("twin: run record %s (%zu rows)", out_.c_str(), run.x().size());
+          }
+          publishSnapshot(true);
+          if (live_) return;  // latched topics keep the result; wait for the next pass
+          if (exit_when_done_) {
+            ros::shutdown();
+            return;
+          }
+        }
+      }
+      if (wallNow() >= next_snapshot) {
+        publishSnapshot(done);
+        next_snapshot = wallNow() + snapshot_period_s_;
+      }
+      if (done) ros::WallDuration(0.1).sleep();
+    }
+  } catch (const std::exception& e) {
+    if (live_) throw;
+    ROS_FATAL("twin: replay failed: %s", e.what());
+    ros::shutdown();
+  }
+}
+
+void TwinNode::publishSnapshot(bool final_result) {
+  const ros::Time stamp = ros::Time::now();
+  particles_pub_.publish(markers_->particles(*replay_, stamp));
+  tools_pub_.publish(markers_->tools(*replay_, mesh_files_, stamp));
+  sensor_path_.header.stamp = stamp;
+  path_pub_.publish(sensor_path_);
+  const auto& sim = replay_->simulation();
+  const auto& meshes = replay_->toolMeshes();
+  if (!meshes.empty()) {
+    const auto& k = sim.meshKinematics(meshes.front());
+    tf_.sendTransform(transform(stamp, "tool_twin", replay_->toBin(k.position), k.orientation));
+  }
+  Eigen::Vector3d sensor_now = sensor_start_bin_;
+  if (replay_->sensorClump() >= 0) {
+    const auto s = sim.clumpState(replay_->sensorClump());
+    sensor_now = replay_->toBin(s.position);
+    tf_.sendTransform(transform(stamp, "sensor_twin", sensor_now, s.orientation));
+  }
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double x_now = replay_->progress().cart_bin_x_m;
+  const std::string window = final_result ? "whole" : "so_far";
+  MetricArray a;
+  a.header.stamp = stamp;
+  a.header.frame_id = "bin";
+  a.model_version = 0;
+  if (force_rows_ > 0) {
+    const double f_twin = force_sum_n_ / force_rows_;
+    const double f_meas = measuredConeForceMean(x_first_m_, x_now);
+    a.metrics.push_back(metric("hp_cone_force_mean", f_meas, f_twin, "N", window));
+    a.metrics.push_back(metric("hp_cpr_mean", f_meas / hp_cone_area_m2_, f_twin / hp_cone_area_m2_, "Pa", window));
+  }
+  a.metrics.push_back(metric("sensor_displacement", nan, (sensor_now - sensor_start_bin_).norm(), "m", window));
+  a.metrics.push_back(metric("bulk_density", nan, replay_->bed().bulk_density_kg_per_m3, "kg/m^3", "bed"));
+  a.metrics.push_back(metric("coordination_number", nan, sim.coordinationNumber(), "", "now"));
+  a.metrics.push_back(metric("replay_progress", nan, 100.0 * replay_->progress().fraction, "%", "now"));
+  metrics_pub_.publish(a);
+}
+
+}  // namespace soilbin_twin::bridge
