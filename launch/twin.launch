@@ -1,7 +1,8 @@
 <!-- DEM twin of a recorded pass (offline): re-runs the bag's pass in DEM and shows it in
      rviz beside the measured sensor path (fused from the same bag). -->
 <launch>
-  <arg name="bag" doc="bag file of one pass (recorded from the bin or the virtual bin)"/>
+  <arg name="bag" default="" doc="bag file of one pass (recorded from the bin or the virtual bin); empty with live:=true"/>
+  <arg name="live" default="false" doc="replay each live pass after its END event instead of a bag"/>
   <arg name="scenario" default="$(find soilbin_twin)/config/twin/hp_small.yaml" doc="twin scenario"/>
   <arg name="out" default="" doc="run record written at the end (truth-run YAML); empty = none"/>
   <arg name="fusion_config" default="$(find soilbin_twin)/config/fusion.yaml" doc="fusion of the measured path; empty = none"/>
@@ -11,6 +12,7 @@
   <arg name="exit_when_done" default="false"/>
   <node pkg="soilbin_twin" type="twin_node" name="twin" output="screen" required="true">
     <param name="bag" value="$(arg bag)"/>
+    <param name="live" value="$(arg live)"/>
     <param name="scenario" value="$(arg scenario)"/>
     <param name="out" value="$(arg out)"/>
     <param name="fusion_config" value="$(arg fusion_config)"/>
