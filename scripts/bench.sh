@@ -10,7 +10,9 @@ cd "$(dirname "$0")/.."
 BUILD="${1:-build}"
 STEPS="${2:-20000}"
 echo "== fusion benchmark"
-"$BUILD/bench/fusion/fusion_bench"
+FUSION_BENCH="$BUILD/devel/lib/soilbin_twin/fusion_bench"
+[ -x "$FUSION_BENCH" ] || FUSION_BENCH="$BUILD/bench/fusion/fusion_bench"  # core-only build
+"$FUSION_BENCH"
 echo
 echo "== DEM benchmark against LIGGGHTS ($STEPS steps)"
 bash bench/dem/run.sh "$STEPS" "$BUILD"

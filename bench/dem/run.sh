@@ -12,11 +12,12 @@
 # The LIGGGHTS deposit (about 5 min) and our beds are cached in $WORK between runs.
 set -euo pipefail
 NSTEPS=${1:-2000}
-BUILD=${2:-/tmp/build_dem}
+BUILD=$(cd "${2:-/tmp/build_dem}" && pwd)
 REPO=$(cd "$(dirname "$0")/../.." && pwd)
 SHARED=$(cd "$REPO/../shared/bench/liggghts" && pwd)
 WORK=${SOILBIN_BENCH_WORK:-/tmp/soilbin_dem_bench_run}
 BENCH=$BUILD/bench/dem/dem_bench
+[ -x "$BENCH" ] || BENCH=$BUILD/devel/lib/soilbin_twin/dem_bench  # the catkin build (make bench)
 [ -x "$BENCH" ] || BENCH=$BUILD/bench_dem/dem_bench  # a build driven from another top level
 [ -x "$BENCH" ] || { echo "build dem_bench first: cmake --build $BUILD --target dem_bench" >&2; exit 1; }
 mkdir -p "$WORK"
