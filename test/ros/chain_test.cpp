@@ -21,6 +21,28 @@
 
 namespace {
 
+/// Messages of one topic and the header stamp of the latest: the rate over a window is
+/// Δcount / Δstamp, i.e. the rate the stream was produced at (device clock), which a
+/// loaded machine that delivers late does not change.
+struct StreamCount {
+  std::mutex m;
+  int count = 0;
+  double last_stamp_s = 0.0;
+  void add(const ros::Time& stamp) {
+    std::lock_guard<std::mutex> l(m);
+    ++count;
+    last_stamp_s = stamp.toSec();
+  }
+  std::pair<int, double> get() {
+    std::lock_guard<std::mutex> l(m);
+    return {count, last_stamp_s};
+  }
+};
+
+double rateHz(const std::pair<int, double>& a, const std::pair<int, double>& b) {
+  return (b.first - a.first) / std::max(1e-9, b.second - a.second);
+}
+
 struct Recorder {
   std::mutex m;
   std::vector<soilbin_twin::RunEvent> events;
@@ -30,7 +52,7 @@ struct Recorder {
   nav_msgs::Path fusion_path;
   int fusion_paths = 0;           // /fusion/path messages received
   int fusion_paths_at_end = 0;    // ... when the last END event arrived
-  std::atomic<int> hp_force{0}, sweep_force{0}, vp_force{0}, imu_count{0}, cart_count{0};
+  StreamCount hp_force, sweep_force, vp_force, imu_count, cart_count;
 };
 
 Recorder* rec = nullptr;
@@ -63,15 +85,18 @@ soilbin_twin::RunPass::Response runPass(const std::string& tool, double speed, d
 
 TEST(Chain, EveryTopicArrivesAtItsRate) {
   ASSERT_TRUE(ros::service::waitForService("/cart/run_pass", ros::Duration(60)));
-  ASSERT_TRUE(waitFor([] { return rec->imu_count > 0 && rec->hp_force > 0 && rec->cart_count > 0; }, 30));
-  const int hp0 = rec->hp_force, sw0 = rec->sweep_force, vp0 = rec->vp_force, imu0 = rec->imu_count,
-            cart0 = rec->cart_count;
+  ASSERT_TRUE(waitFor([] {
+    return rec->imu_count.get().first > 0 && rec->hp_force.get().first > 0 && rec->cart_count.get().first > 0;
+  }, 30));
+  const auto hp0 = rec->hp_force.get(), sw0 = rec->sweep_force.get(), vp0 = rec->vp_force.get(),
+             imu0 = rec->imu_count.get(), cart0 = rec->cart_count.get();
   ros::WallDuration(4.0).sleep();
-  EXPECT_NEAR((rec->hp_force - hp0) / 4.0, 100.0, 10.0);
-  EXPECT_NEAR((rec->sweep_force - sw0) / 4.0, 100.0, 10.0);
-  EXPECT_NEAR((rec->vp_force - vp0) / 4.0, 100.0, 10.0);
-  EXPECT_NEAR((rec->imu_count - imu0) / 4.0, 150.0, 15.0);
-  EXPECT_NEAR((rec->cart_count - cart0) / 4.0, 100.0, 10.0);
+  EXPECT_NEAR(rateHz(hp0, rec->hp_force.get()), 100.0, 10.0);
+  EXPECT_NEAR(rateHz(sw0, rec->sweep_force.get()), 100.0, 10.0);
+  EXPECT_NEAR(rateHz(vp0, rec->vp_force.get()), 100.0, 10.0);
+  EXPECT_NEAR(rateHz(imu0, rec->imu_count.get()), 150.0, 15.0);
+  EXPECT_NEAR(rateHz(cart0, rec->cart_count.get()), 100.0, 10.0);
+  EXPECT_GT(rec->hp_force.get().first - hp0.first, 300);  // and they keep arriving
   std::lock_guard<std::mutex> l(rec->m);
   ASSERT_FALSE(rec->imu.empty());
   const auto& m = rec->imu.back();
@@ -199,19 +224,19 @@ int main(int argc, char** argv) {
         rec->hp.push_back(*m);
       });
   auto s3 = sub<soilbin_twin::CartState>(nh, "/cart/state", [](const soilbin_twin::CartState::ConstPtr& m) {
-    ++rec->cart_count;
+    rec->cart_count.add(m->header.stamp);
     std::lock_guard<std::mutex> l(rec->m);
     rec->cart.push_back(*m);
   });
   auto s4 = sub<sensor_msgs::Imu>(nh, "/sensor/imu/data_raw", [](const sensor_msgs::Imu::ConstPtr& m) {
-    ++rec->imu_count;
+    rec->imu_count.add(m->header.stamp);
     std::lock_guard<std::mutex> l(rec->m);
     if (rec->imu.size() > 100) rec->imu.clear();
     rec->imu.push_back(*m);
   });
-  auto s5 = sub<geometry_msgs::WrenchStamped>(nh, "/hp/cone/force", [](const geometry_msgs::WrenchStamped::ConstPtr&) { ++rec->hp_force; });
-  auto s6 = sub<geometry_msgs::WrenchStamped>(nh, "/sweep/force", [](const geometry_msgs::WrenchStamped::ConstPtr&) { ++rec->sweep_force; });
-  auto s7 = sub<geometry_msgs::WrenchStamped>(nh, "/vp/force", [](const geometry_msgs::WrenchStamped::ConstPtr&) { ++rec->vp_force; });
+  auto s5 = sub<geometry_msgs::WrenchStamped>(nh, "/hp/cone/force", [](const geometry_msgs::WrenchStamped::ConstPtr& m) { rec->hp_force.add(m->header.stamp); });
+  auto s6 = sub<geometry_msgs::WrenchStamped>(nh, "/sweep/force", [](const geometry_msgs::WrenchStamped::ConstPtr& m) { rec->sweep_force.add(m->header.stamp); });
+  auto s7 = sub<geometry_msgs::WrenchStamped>(nh, "/vp/force", [](const geometry_msgs::WrenchStamped::ConstPtr& m) { rec->vp_force.add(m->header.stamp); });
   auto s8 = sub<nav_msgs::Path>(nh, "/fusion/path", [](const nav_msgs::Path::ConstPtr& m) {
     std::lock_guard<std::mutex> l(rec->m);
     rec->fusion_path = *m;

@@ -88,12 +88,13 @@ void GaugeDriverNode::onSample(const soilbin_lcm::strain_gauge_sample_t& s, doub
     r.force_n = reading.force_n;
     r.projected_area_m2 = daq_.projected_area_m2[channel_];
     r.resistance_pa = reading.force_n / r.projected_area_m2;
+    const CartState cart = cartAt(stamp);
     if (channel_ == drivers::kHpCone) {
-      r.depth_m = cart_.tool_depth_m;
-      r.displacement_m = cart_.position_m;
+      r.depth_m = cart.tool_depth_m;
+      r.displacement_m = cart.position_m;
     } else {
-      r.depth_m = cart_.vp_depth_m;
-      r.displacement_m = cart_.vp_depth_m;
+      r.depth_m = cart.vp_depth_m;
+      r.displacement_m = cart.vp_depth_m;
     }
     r.valid = valid;
     resistance_pub_.publish(r);
@@ -118,7 +119,31 @@ void GaugeDriverNode::onRunEvent(const RunEvent::ConstPtr& e) {
 
 void GaugeDriverNode::onCartState(const CartState::ConstPtr& s) {
   std::lock_guard<std::mutex> lock(mutex_);
-  cart_ = *s;
+  cart_history_.push_back(*s);
+  while (cart_history_.size() > 300) cart_history_.pop_front();  // 3 s at 100 Hz
+}
+
+CartState GaugeDriverNode::cartAt(const ros::Time& stamp) const {
+  if (cart_history_.empty()) return CartState();
+  const CartState& newest = cart_history_.back();
+  if (stamp >= newest.header.stamp) {  // not arrived yet: move on with the speed, at most 0.1 s
+    CartState c = newest;
+    c.position_m += c.velocity_mps * std::min(0.1, (stamp - newest.header.stamp).toSec());
+    return c;
+  }
+  for (std::size_t k = cart_history_.size() - 1; k > 0; --k) {
+    const CartState& a = cart_history_[k - 1];
+    const CartState& b = cart_history_[k];
+    if (a.header.stamp <= stamp) {
+      const double span = (b.header.stamp - a.header.stamp).toSec();
+      const double f = span > 0 ? (stamp - a.header.stamp).toSec() / span : 0.0;
+      CartState c = a;
+      c.position_m = a.position_m + f * (b.position_m - a.position_m);
+      c.vp_depth_m = a.vp_depth_m + f * (b.vp_depth_m - a.vp_depth_m);
+      return c;
+    }
+  }
+  return cart_history_.front();
 }
 
 void GaugeDriverNode::publishDiagnostics(const ros::WallTimerEvent&) {

@@ -45,7 +45,11 @@ class GaugeDriverNode {
   StreamHealth health_;
   std::mutex mutex_;
   std::deque<std::pair<ros::Time, int32_t>> recent_;  // for the tare
-  CartState cart_;
+  /// Recent cart states: the displacement of a gauge sample is the cart position at the
+  /// sample's own stamp (interpolated; extrapolated with the velocity past the newest),
+  /// not whatever state arrived last, which lags under load.
+  std::deque<CartState> cart_history_;
+  CartState cartAt(const ros::Time& stamp) const;
   ros::Publisher force_pub_, resistance_pub_, raw_pub_, diag_pub_;
   ros::Subscriber event_sub_, cart_sub_;
   ros::WallTimer diag_timer_;
