@@ -6,14 +6,14 @@
 #include <sstream>
 
 namespace soilbin_twin::core {
-namespace {
-
 std::string formatNumber(double v) {
   std::ostringstream s;
   s.precision(10);
   s << v;
   return s.str();
 }
+
+namespace {
 
 std::string scalarText(const YAML::Node& n) {
   if (!n.IsDefined() || n.IsNull()) return "null";

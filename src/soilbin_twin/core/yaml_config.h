@@ -13,6 +13,9 @@
 
 namespace soilbin_twin::core {
 
+/// A number as config messages print it (up to 10 significant digits).
+std::string formatNumber(double v);
+
 /// Error raised for any bad configuration input. The message always names the file,
 /// the full key path, the offending value and what is allowed.
 class ConfigError : public std::runtime_error {

@@ -5,14 +5,10 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "soilbin_twin/core/yaml_config.h"
+
 namespace soilbin_twin::dem {
 namespace {
-std::string num(double v) {
-  std::ostringstream s;
-  s.precision(6);
-  s << v;
-  return s.str();
-}
 std::string join(const std::vector<std::string>& v) {
   std::string out;
   for (const auto& s : v) out += (out.empty() ? "" : "; ") + s;
@@ -25,32 +21,32 @@ std::vector<std::string> Material::validate() const {
   const std::string p = "material '" + name + "': ";
   if (name.empty()) e.push_back("material without a name");
   if (!(density_kg_per_m3 > 0) || !std::isfinite(density_kg_per_m3))
-    e.push_back(p + "density_kg_per_m3 = " + num(density_kg_per_m3) + " must be > 0");
+    e.push_back(p + "density_kg_per_m3 = " + core::formatNumber(density_kg_per_m3) + " must be > 0");
   if (!(youngs_modulus_pa > 0) || !std::isfinite(youngs_modulus_pa))
-    e.push_back(p + "youngs_modulus_pa = " + num(youngs_modulus_pa) + " must be > 0");
+    e.push_back(p + "youngs_modulus_pa = " + core::formatNumber(youngs_modulus_pa) + " must be > 0");
   if (!(shear_modulus_pa > 0) || !std::isfinite(shear_modulus_pa))
-    e.push_back(p + "shear_modulus_pa = " + num(shear_modulus_pa) + " must be > 0");
+    e.push_back(p + "shear_modulus_pa = " + core::formatNumber(shear_modulus_pa) + " must be > 0");
   if (!(poisson_ratio >= 0 && poisson_ratio < 0.5))
-    e.push_back(p + "poisson_ratio = " + num(poisson_ratio) + " must be in [0, 0.5)");
+    e.push_back(p + "poisson_ratio = " + core::formatNumber(poisson_ratio) + " must be in [0, 0.5)");
   if (!(yield_strength_pa > 0))
-    e.push_back(p + "yield_strength_pa = " + num(yield_strength_pa) + " must be > 0");
+    e.push_back(p + "yield_strength_pa = " + core::formatNumber(yield_strength_pa) + " must be > 0");
   return e;
 }
 
 std::vector<std::string> PairParameters::validate() const {
   std::vector<std::string> e;
   if (!(restitution > 0 && restitution <= 1))
-    e.push_back("restitution = " + num(restitution) + " must be in (0, 1]");
+    e.push_back("restitution = " + core::formatNumber(restitution) + " must be in (0, 1]");
   if (!(static_friction >= 0) || !std::isfinite(static_friction))
-    e.push_back("static_friction = " + num(static_friction) + " must be >= 0");
+    e.push_back("static_friction = " + core::formatNumber(static_friction) + " must be >= 0");
   if (!(rolling_friction >= 0) || !std::isfinite(rolling_friction))
-    e.push_back("rolling_friction = " + num(rolling_friction) + " must be >= 0");
+    e.push_back("rolling_friction = " + core::formatNumber(rolling_friction) + " must be >= 0");
   if (!(damping_factor >= 0 && damping_factor <= 1))
-    e.push_back("damping_factor = " + num(damping_factor) + " must be in [0, 1]");
+    e.push_back("damping_factor = " + core::formatNumber(damping_factor) + " must be in [0, 1]");
   if (!(stiffness_factor > 0) || !std::isfinite(stiffness_factor))
-    e.push_back("stiffness_factor = " + num(stiffness_factor) + " must be > 0");
+    e.push_back("stiffness_factor = " + core::formatNumber(stiffness_factor) + " must be > 0");
   if (!(cohesion_energy_density_j_per_m3 >= 0) || !std::isfinite(cohesion_energy_density_j_per_m3))
-    e.push_back("cohesion_energy_density_j_per_m3 = " + num(cohesion_energy_density_j_per_m3) +
+    e.push_back("cohesion_energy_density_j_per_m3 = " + core::formatNumber(cohesion_energy_density_j_per_m3) +
                 " must be >= 0");
   return e;
 }

@@ -25,10 +25,7 @@ TwinConfig TwinConfig::loadFile(const std::string& path) {
   c.tool = n.choice("tool", {"hp", "sweep"});
   auto meshes = [&](const std::string& key, bool required) {
     std::vector<std::string> out;
-    if (!required && !n.has(key)) {
-      n.number(key, 0.0, Range::any());  // mark the optional key as read
-      return out;
-    }
+    if (!required && !n.has(key)) return out;  // absent: nothing for finish() to report
     const YAML::Node list = n.raw(key);
     if (!list.IsSequence() || (required && list.size() == 0))
       throw n.error(key, required ? "must be a non-empty list of STL files" : "must be a list of STL files");

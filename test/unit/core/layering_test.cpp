@@ -11,11 +11,17 @@
 
 namespace {
 
-TEST(Layering, CoreSourcesIncludeNoRosHeaders) {
-  namespace fs = std::filesystem;
-  const std::regex forbidden(
+/// A line a core source must not contain: a ROS include or a ROS_* logging macro.
+const std::regex& forbiddenInCore() {
+  static const std::regex r(
       R"(^\s*#\s*include\s*[<"](ros/|rosbag/|tf2|tf2_ros/|tf/|XmlRpc|actionlib|pluginlib|rviz|nodelet|[a-z_]+_msgs/|[a-z_]+_srvs/|soilbin_twin/[A-Z]))"
       R"(|\bROS_(INFO|WARN|ERROR|DEBUG|FATAL)\b)");
+  return r;
+}
+
+TEST(Layering, CoreSourcesIncludeNoRosHeaders) {
+  namespace fs = std::filesystem;
+  const std::regex& forbidden = forbiddenInCore();
   int files = 0;
   std::string offenders;
   for (const char* area : {"core", "sensors", "drivers", "fusion", "dem", "compare", "twin"}) {
@@ -40,11 +46,14 @@ TEST(Layering, CoreSourcesIncludeNoRosHeaders) {
 }
 
 TEST(Layering, ThePatternCatchesRosIncludes) {
-  // The check itself must be able to fail.
-  const std::regex forbidden(R"(^\s*#\s*include\s*[<"](ros/|[a-z_]+_msgs/))");
+  // The check itself must be able to fail: the same pattern as above.
+  const std::regex& forbidden = forbiddenInCore();
   EXPECT_TRUE(std::regex_search("#include <ros/ros.h>", forbidden));
   EXPECT_TRUE(std::regex_search("  #include \"sensor_msgs/Imu.h\"", forbidden));
+  EXPECT_TRUE(std::regex_search("#include <soilbin_twin/RunEvent.h>", forbidden));  // generated ROS message
+  EXPECT_TRUE(std::regex_search("  ROS_WARN(\"x\");", forbidden));
   EXPECT_FALSE(std::regex_search("#include <Eigen/Core>", forbidden));
+  EXPECT_FALSE(std::regex_search("#include \"soilbin_twin/core/truth_run.h\"", forbidden));
 }
 
 }  // namespace
