@@ -51,6 +51,8 @@ foreach(area core sensors drivers fusion dem compare twin)
     add_subdirectory(test/unit/${area})
   endif()
 endforeach()
+# The report (matplotlib) on a synthetic run directory: no C++ target needed.
+add_subdirectory(test/report)
 foreach(b dem fusion)
   if(EXISTS ${PROJECT_SOURCE_DIR}/bench/${b}/CMakeLists.txt AND NOT b IN_LIST SOILBIN_SKIP_AREAS)
     add_subdirectory(bench/${b})

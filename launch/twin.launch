@@ -6,6 +6,8 @@
   <arg name="scenario" default="$(find soilbin_twin)/config/twin/hp_small.yaml" doc="twin scenario"/>
   <arg name="out" default="" doc="run record written at the end (truth-run YAML); empty = none"/>
   <arg name="fusion_config" default="$(find soilbin_twin)/config/fusion.yaml" doc="fusion of the measured path; empty = none"/>
+  <arg name="compare" default="$(find soilbin_twin)/config/compare.yaml" doc="comparison config (windows, cone areas) of the metrics on /twin/metrics"/>
+  <arg name="ledger" default="" doc="model ledger YAML (soilbin diagnose: DIR/ledger.yaml) whose error history is shown; empty = none"/>
   <arg name="snapshot_period_s" default="0.5"/>
   <arg name="max_particles_shown" default="20000"/>
   <arg name="rviz" default="true"/>
@@ -16,6 +18,8 @@
     <param name="scenario" value="$(arg scenario)"/>
     <param name="out" value="$(arg out)"/>
     <param name="fusion_config" value="$(arg fusion_config)"/>
+    <param name="compare_config" value="$(arg compare)"/>
+    <param name="ledger" value="$(arg ledger)"/>
     <param name="snapshot_period_s" value="$(arg snapshot_period_s)"/>
     <param name="max_particles_shown" value="$(arg max_particles_shown)"/>
     <param name="exit_when_done" value="$(arg exit_when_done)"/>

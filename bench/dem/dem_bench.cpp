@@ -135,12 +135,14 @@ int main(int argc, char** argv) {
     if (fo) std::fclose(fo);
     const double ps = static_cast<double>(sim->sphereCount()) * steps / wall;
     std::printf("RESULT case=%s threads=%d spheres=%d steps=%ld dt=%.5g wall_s=%.3f psteps_per_s=%.4g bytes_per_particle=%.0f "
-                "rebuilds=%lld contacts_per_particle=%.2f list_entries_per_particle=%.2f cpu_s=%.3f psteps_per_cpu_s=%.4g\n",
+                "rebuilds=%lld contacts_per_particle=%.2f list_entries_per_particle=%.2f cpu_s=%.3f psteps_per_cpu_s=%.4g "
+                "state_hash=%016llx\n",
                 which.c_str(), threads > 0 ? threads : omp_get_max_threads(), sim->sphereCount(), steps, dt, wall, ps,
                 sim->bytesPerSphere(), static_cast<long long>(sim->stats().neighbor_rebuilds - r0),
                 static_cast<double>(sim->stats().touching_pairs) / sim->sphereCount(),
                 static_cast<double>(sim->stats().list_entries) / sim->sphereCount(), cpu,
-                static_cast<double>(sim->sphereCount()) * steps / cpu);
+                static_cast<double>(sim->sphereCount()) * steps / cpu,
+                static_cast<unsigned long long>(sim->stateHash()));
     if (mesh >= 0) {
       if (nwin > 0)
         std::printf("TOOLFORCE engine=soilbin window_s=0.09-0.18 mean_fx_n=%.1f mean_fz_n=%.1f mean_abs_f_n=%.1f samples=%d\n",

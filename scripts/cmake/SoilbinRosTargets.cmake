@@ -22,6 +22,8 @@ target_link_libraries(run_pass soilbin_bridge)
 add_executable(soilbin src/offline/soilbin.cpp)
 target_link_libraries(soilbin soilbin_bridge)
 target_link_libraries(soilbin soilbin_twin_replay soilbin_compare)
+# `soilbin report` runs the matplotlib report of the source tree with Debian's python3.
+target_compile_definitions(soilbin PRIVATE SOILBIN_REPORT_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/report/soilbin_report.py")
 
 # Hardware side: plain LCM program, no ROS.
 add_executable(virtual_bin src/offline/virtual_bin_main.cpp)
@@ -29,7 +31,7 @@ target_link_libraries(virtual_bin soilbin_drivers)
 
 # DEM twin node (offline replay of a bag) and its rviz markers.
 add_library(soilbin_twin_bridge ${_bridge}/twin_node.cpp ${_bridge}/twin_markers.cpp)
-target_link_libraries(soilbin_twin_bridge PUBLIC soilbin_bridge soilbin_twin_replay)
+target_link_libraries(soilbin_twin_bridge PUBLIC soilbin_bridge soilbin_twin_replay soilbin_compare)
 add_executable(twin_node src/nodes/twin_node.cpp)
 target_link_libraries(twin_node soilbin_twin_bridge)
 
@@ -57,5 +59,10 @@ target_link_libraries(make_truth_run soilbin_core)
 soilbin_add_unit_test(bridge_tests
   SOURCES test/unit/bridge/config_files_test.cpp
   LIBS soilbin_bridge)
+# The twin node's core functions and markers, without a ROS master.
+soilbin_add_unit_test(bridge_twin_tests
+  SOURCES test/unit/bridge/twin_markers_test.cpp test/unit/bridge/twin_node_core_test.cpp
+  LIBS soilbin_twin_bridge)
+target_compile_definitions(bridge_twin_tests PRIVATE SOILBIN_BINARY_DIR="${CMAKE_BINARY_DIR}")
 add_executable(make_tool_meshes src/offline/make_tool_meshes.cpp)
 target_link_libraries(make_tool_meshes soilbin_core)

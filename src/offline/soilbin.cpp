@@ -2,8 +2,16 @@
 // soilbin: the headless command-line tool.
 //   soilbin summary BAG... [--truth RUN.yaml]   what a recorded pass holds, and how it
 //                                                compares with the truth run it was made from
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
+#include <unistd.h>
+#include <map>
+#include <optional>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -17,6 +25,8 @@
 #include "soilbin_twin/compare/compare_config.h"
 #include "soilbin_twin/compare/paper_metrics.h"
 #include "soilbin_twin/compare/pass_signals.h"
+#include "soilbin_twin/compare/diagnosis_loop.h"
+#include "soilbin_twin/twin/pass_set.h"
 #include "soilbin_twin/twin/twin_replay.h"
 
 namespace {
@@ -164,24 +174,34 @@ int twinCommand(const std::string& bag, const std::string& scenario, const std::
   return 0;
 }
 
-int compareCommand(const std::string& bag, const std::string& twin_path, const std::string& config_path,
-                   const std::string& fusion_path) {
+/// The measured signals of a horizontal pass (HP, sweep, the sensor trajectory fused from
+/// its IMU samples) and, optionally, a vertical pass (VP).
+soilbin_twin::compare::PassSignals measuredSignals(const PassRecord& horizontal, const PassRecord* vertical,
+                                                   const soilbin_twin::compare::CompareConfig& cfg,
+                                                   const std::string& fusion_path) {
   namespace cmp = soilbin_twin::compare;
   namespace fu = soilbin_twin::fusion;
-  const auto cfg = cmp::CompareConfig::loadFile(config_path);
-  const PassRecord rec = soilbin_twin::bridge::readPassBag(bag);
-  auto measured = cmp::PassSignals::fromPassRecord(rec, cfg.hp_cone_area_m2, cfg.vp_cone_area_m2);
-  // The measured trajectory is the fusion of the bag's IMU samples over the pass.
-  const auto [start, end] = rec.passBounds();
+  auto measured = cmp::PassSignals::fromPassRecord(horizontal, cfg.hp_cone_area_m2, cfg.vp_cone_area_m2);
+  const auto [start, end] = horizontal.passBounds();
   std::vector<fu::ImuMeasurement> samples;
-  for (const auto& s : rec.imu)
+  for (const auto& s : horizontal.imu)
     if (s.time_s >= start.time_s && s.time_s <= end.time_s) samples.push_back(soilbin_twin::bridge::toImuMeasurement(s));
   if (!samples.empty()) {
     const auto fused = fu::TrajectoryFusion::fuse(samples, fu::FusionConfig::loadFile(fusion_path));
     std::vector<double> t;
     for (const auto& p : fused.points) t.push_back(p.time_s);
-    measured.setTrajectory(rec, t, fused.positions());
+    measured.setTrajectory(horizontal, t, fused.positions());
   }
+  if (vertical) measured.vp = cmp::PassSignals::fromPassRecord(*vertical, cfg.hp_cone_area_m2, cfg.vp_cone_area_m2).vp;
+  return measured;
+}
+
+int compareCommand(const std::string& bag, const std::string& twin_path, const std::string& config_path,
+                   const std::string& fusion_path) {
+  namespace cmp = soilbin_twin::compare;
+  const auto cfg = cmp::CompareConfig::loadFile(config_path);
+  const PassRecord rec = soilbin_twin::bridge::readPassBag(bag);
+  const auto measured = measuredSignals(rec, nullptr, cfg, fusion_path);
   const auto twin = TruthRun::load(twin_path);
   const auto simulated = cmp::PassSignals::fromTruthRun(twin, cfg.hp_cone_area_m2, cfg.vp_cone_area_m2);
   const auto m = cmp::computePaperMetrics(measured, simulated, cfg);
@@ -192,10 +212,99 @@ int compareCommand(const std::string& bag, const std::string& twin_path, const s
   return 0;
 }
 
+/// --effect NAME:KEY=VALUE[,KEY=VALUE...] → an effect spec (checked against the registry).
+soilbin_twin::dem::EffectSpec parseEffect(const std::string& text) {
+  const auto colon = text.find(':');
+  std::map<std::string, double> params;
+  const std::string name = text.substr(0, colon);
+  if (colon != std::string::npos) {
+    std::string rest = text.substr(colon + 1);
+    while (!rest.empty()) {
+      const auto comma = rest.find(',');
+      const std::string kv = rest.substr(0, comma);
+      const auto eq = kv.find('=');
+      char* end = nullptr;
+      const double v = eq == std::string::npos ? 0.0 : std::strtod(kv.c_str() + eq + 1, &end);
+      if (eq == std::string::npos || end == kv.c_str() + eq + 1 || *end != '\0')
+        throw std::runtime_error("--effect '" + text + "': '" + kv + "' must be KEY=NUMBER");
+      params[kv.substr(0, eq)] = v;
+      rest = comma == std::string::npos ? "" : rest.substr(comma + 1);
+    }
+  }
+  return soilbin_twin::twin::makeEffectSpec(name, params);
+}
+
+void printProgress(const std::string& scenario, const soilbin_twin::twin::TwinProgress& p) {
+  std::fprintf(stderr, "  %-5s simulated %.3f / %.3f s (%5.1f %%)  cart x %.3f m  real-time factor %.4f  ETA %.0f s\n",
+               scenario.c_str(), p.simulated_s, p.total_s, 100.0 * p.fraction, p.cart_bin_x_m, p.real_time_factor, p.eta_s);
+}
+
+int twinSetCommand(const std::string& bag, const std::string& vertical_bag, const std::string& set_path,
+                   const std::string& out, const soilbin_twin::twin::TwinModel& model) {
+  namespace tw = soilbin_twin::twin;
+  const auto set = tw::PassSetConfig::loadFile(set_path);
+  const PassRecord h = soilbin_twin::bridge::readPassBag(bag);
+  std::optional<PassRecord> v;
+  if (!vertical_bag.empty()) v = soilbin_twin::bridge::readPassBag(vertical_bag);
+  std::fprintf(stderr, "soilbin twin: %s%s with the pass set %s\n", bag.c_str(),
+               vertical_bag.empty() ? "" : (" and " + vertical_bag).c_str(), set_path.c_str());
+  const auto run = tw::replayPassSet(set, &h, v ? &*v : nullptr, model, printProgress);
+  run.save(out);
+  std::printf("run record: %s (%zu rows, %zu VP points)\n", out.c_str(), run.x().size(), run.vpPoints().size());
+  return 0;
+}
+
+int diagnoseCommand(const std::string& config_path, const std::string& horizontal_bag, const std::string& vertical_bag,
+                    const std::string& fusion_path, const std::string& out_dir) {
+  namespace cmp = soilbin_twin::compare;
+  namespace tw = soilbin_twin::twin;
+  const auto setup = cmp::DiagnosisSetup::loadFile(config_path);
+  const auto set = tw::PassSetConfig::loadFile(setup.pass_set_file);
+  const PassRecord h = soilbin_twin::bridge::readPassBag(horizontal_bag);
+  std::optional<PassRecord> v;
+  if (!vertical_bag.empty()) v = soilbin_twin::bridge::readPassBag(vertical_bag);
+  const auto measured = measuredSignals(h, v ? &*v : nullptr, setup.compare, fusion_path);
+  const auto t0 = std::chrono::steady_clock::now();
+  auto say = [&](const std::string& s) {
+    const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::printf("[%4.0f s] %s\n", t, s.c_str());
+    std::fflush(stdout);
+  };
+  const auto twin = tw::demTwinRunner(set, &h, v ? &*v : nullptr, setup.compare.hp_cone_area_m2,
+                                      setup.compare.vp_cone_area_m2, say);
+  say("diagnosis of " + horizontal_bag + (vertical_bag.empty() ? "" : " and " + vertical_bag) + " with " + config_path);
+  const auto r = cmp::runDiagnosisLoop(setup, measured, twin, out_dir, say);
+  say("done: " + std::to_string(r.dem_evaluations) + " DEM evaluations of the pass set");
+  std::printf("\nwhere the baseline fails (resolved residual, v0):\n");
+  std::vector<cmp::Metric> worst = r.versions.front().metrics;
+  std::sort(worst.begin(), worst.end(), [](const cmp::Metric& a, const cmp::Metric& b) { return std::fabs(a.error) > std::fabs(b.error); });
+  int shown = 0;
+  for (const auto& m : worst) {
+    if (m.name == "max_deviation" || m.name == "average_deviation" || shown >= 8) continue;
+    std::printf("  %-36s %-14s error %8.2f %%  (measured %.4g, twin %.4g %s)\n", m.name.c_str(), m.window.c_str(), m.error,
+                m.measured, m.simulated, m.unit.c_str());
+    ++shown;
+  }
+  for (const auto& f : r.diagnosis.failures) std::printf("failed run (left out): %s\n", f.c_str());
+  std::printf("\neffect ranking:\n");
+  for (const auto& c : r.diagnosis.attribution.ranking)
+    std::printf("  %-24s score %8.1f  explains %5.1f %% alone, %5.1f %% jointly  confidence %.3f%s%s\n", c.effect.c_str(),
+                c.score, 100.0 * c.fraction_alone, 100.0 * c.fraction_joint, c.confidence,
+                c.significant ? "  significant" : "", c.ambiguous_with.empty() ? "" : "  (ambiguous)");
+  std::printf("verdict: %s\n\n%s\nrun directory: %s\n", r.diagnosis.attribution.summary.c_str(), r.table.c_str(),
+              out_dir.c_str());
+  return 0;
+}
+
 int usage() {
   std::cerr << "usage: soilbin summary BAG... [--truth RUN.yaml]\n"
                "       soilbin fuse BAG [--config FUSION.yaml] [--truth RUN.yaml] [--end-position-m X,Y,Z]\n"
                "       soilbin twin BAG --scenario TWIN.yaml --out RUN.yaml\n"
+               "       soilbin twin BAG --set SET.yaml [--vertical VP_BAG] --out RUN.yaml [--seed N]\n"
+               "                    [--effect NAME:KEY=VALUE[,KEY=VALUE...]]...\n"
+               "       soilbin report RUN_DIR [--out DIR]\n"
+               "       soilbin diagnose --config DIAGNOSIS.yaml --horizontal BAG [--vertical VP_BAG]\n"
+               "                    [--fusion FUSION.yaml] --out RUN_DIR\n"
                "       soilbin compare BAG --twin RUN.yaml [--config COMPARE.yaml] [--fusion FUSION.yaml]\n";
   return 2;
 }
@@ -228,6 +337,43 @@ int main(int argc, char** argv) {
       }
       if ((argc - 3) % 2 != 0) return usage();
       return fuse(argv[2], config, truth, end);
+    }
+    if (cmd == "report" && argc >= 3) {
+      // The report is a Python (matplotlib) program: hand over to it, same arguments.
+      std::vector<char*> args = {const_cast<char*>("/usr/bin/python3"), const_cast<char*>(SOILBIN_REPORT_SCRIPT)};
+      for (int i = 2; i < argc; ++i) args.push_back(argv[i]);
+      args.push_back(nullptr);
+      execv(args[0], args.data());
+      std::cerr << "soilbin report: cannot run /usr/bin/python3 " << SOILBIN_REPORT_SCRIPT << ": " << std::strerror(errno) << "\n";
+      return 1;
+    }
+    if ((cmd == "twin" || cmd == "diagnose") && argc >= 3) {
+      std::string set, vertical, out, config, horizontal, fusion = "config/fusion.yaml", scenario;
+      soilbin_twin::twin::TwinModel model;
+      bool plain = cmd == "twin";
+      for (int i = cmd == "twin" ? 3 : 2; i < argc; i += 2) {
+        const std::string a = argv[i];
+        if (i + 1 >= argc) return usage();
+        const std::string val = argv[i + 1];
+        if (a == "--set") set = val, plain = false;
+        else if (a == "--scenario") scenario = val;
+        else if (a == "--vertical") vertical = val;
+        else if (a == "--out") out = val;
+        else if (a == "--config") config = val;
+        else if (a == "--horizontal") horizontal = val;
+        else if (a == "--fusion") fusion = val;
+        else if (a == "--seed") model.bed_seed = std::stoull(val);
+        else if (a == "--effect") model.effects.push_back(parseEffect(val));
+        else return usage();
+      }
+      if (cmd == "diagnose") {
+        if (config.empty() || horizontal.empty() || out.empty()) return usage();
+        return diagnoseCommand(config, horizontal, vertical, fusion, out);
+      }
+      if (!plain) {
+        if (out.empty()) return usage();
+        return twinSetCommand(argv[2], vertical, set, out, model);
+      }
     }
     if (cmd == "twin" && argc == 7) {
       std::string scenario, out;

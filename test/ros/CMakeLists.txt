@@ -31,7 +31,8 @@ set_tests_properties(lcm.virtual_bin_heartbeat PROPERTIES SKIP_RETURN_CODE 77 TI
 if(TARGET twin_node)
   add_executable(twin_rviz_test twin_rviz_test.cpp)
   target_link_libraries(twin_rviz_test soilbin_bridge)
-  add_dependencies(tests twin_rviz_test twin_node)
+  # The python messages: the test reads /twin/metrics and /twin/error_history with rostopic.
+  add_dependencies(tests twin_rviz_test twin_node ${PROJECT_NAME}_generate_messages_py)
   if(TARGET soilbin_twin_rviz)
     add_dependencies(tests soilbin_twin_rviz)
   endif()
@@ -39,4 +40,11 @@ if(TARGET twin_node)
     COMMAND ${_netns} ${CMAKE_CURRENT_SOURCE_DIR}/twin_rviz_test.sh ${_env} $<TARGET_FILE:twin_rviz_test> ${CMAKE_BINARY_DIR})
   set_tests_properties(ros.twin_rviz_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 400
     ENVIRONMENT "ROS_HOME=${CMAKE_BINARY_DIR}/test_ros_home/twin_rviz_test")
+  # Bad input end to end: bags without the needed topics, scenarios that do not fit, a
+  # missing ledger; the node must exit non-zero naming what is missing (twin_bad_input_test.sh).
+  add_test(NAME ros.twin_bad_input_test
+    COMMAND ${_netns} ${CMAKE_CURRENT_SOURCE_DIR}/twin_bad_input_test.sh ${_env} $<TARGET_FILE:twin_rviz_test>
+            $<TARGET_FILE:twin_node> ${CMAKE_BINARY_DIR})
+  set_tests_properties(ros.twin_bad_input_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 400
+    ENVIRONMENT "ROS_HOME=${CMAKE_BINARY_DIR}/test_ros_home/twin_bad_input_test")
 endif()

@@ -43,6 +43,20 @@ twin:
   place_sensor: true
 YAML
 
+# A model ledger of two versions (format soilbin_model_ledger) for the error history panel.
+cat > "$WORK/ledger.yaml" << YAML
+format: soilbin_model_ledger
+version: 1
+versions:
+  - {id: v0, parent: "", description: baseline, dem_evaluations: 1, effects: [], base_params: {},
+     metrics: [{name: horizontal_cpr_rel_error, measured: 7.5e+4, simulated: 5.0e+4, error: 33.3, unit: Pa, window: steady},
+               {name: average_deviation, measured: 0, simulated: 0, error: 33.3, unit: "%", window: whole}]}
+  - {id: v1, parent: v0, description: "+depth_compaction calibrated", dem_evaluations: 12,
+     effects: [{name: depth_compaction, params: {density_gradient_per_m: 0.8}}], base_params: {},
+     metrics: [{name: horizontal_cpr_rel_error, measured: 7.5e+4, simulated: 7.2e+4, error: 4.0, unit: Pa, window: steady},
+               {name: average_deviation, measured: 0, simulated: 0, error: 4.0, unit: "%", window: whole}]}
+YAML
+
 Xvfb -displayfd 1 -screen 0 1280x900x24 -nolisten tcp > "$WORK/display" 2> "$WORK/xvfb.log" &
 PIDS+=($!)
 for _ in $(seq 50); do [ -s "$WORK/display" ] && break; sleep 0.2; done
@@ -78,7 +92,8 @@ grep -q "soilbin_twin/MetricsPanel" "$WORK/rviz.log" && grep -i "fail\|error" "$
   && fail "rviz could not load the MetricsPanel plugin"
 
 "$ENV_SH" roslaunch -p "$PORT" "$SRC/launch/twin.launch" rviz:=false bag:="$WORK/pass.bag" \
-  scenario:="$WORK/scenario.yaml" out:="$WORK/run.yaml" snapshot_period_s:=0.5 > "$WORK/twin.log" 2>&1 &
+  scenario:="$WORK/scenario.yaml" out:="$WORK/run.yaml" snapshot_period_s:=0.5 ledger:="$WORK/ledger.yaml" \
+  > "$WORK/twin.log" 2>&1 &
 PIDS+=($!)
 for _ in $(seq 330); do
   [ -s "$WORK/run.yaml" ] && break
@@ -103,5 +118,14 @@ check tool "$tool" 5000 "$c_tool"
 check "twin sensor path" "$twin" 200 "$c_twin"
 check "measured sensor path" "$meas" 200 "$c_meas"
 grep -q "rows:\|^x:" "$WORK/run.yaml" || { echo "FAIL: run record without rows"; ok=0; }
+# The paper's comparison metrics on /twin/metrics, the ledger's history on /twin/error_history.
+"$ENV_SH" rostopic echo -n 1 /twin/metrics > "$WORK/metrics.txt" 2>&1
+"$ENV_SH" rostopic echo -n 1 /twin/error_history > "$WORK/history.txt" 2>&1
+for m in horizontal_cpr_rel_error trajectory_mean_deviation average_deviation hp_cpr/steady; do
+  grep -q "name: \"$m\"" "$WORK/metrics.txt" || { echo "FAIL: /twin/metrics has no $m"; grep name "$WORK/metrics.txt" | head; ok=0; }
+done
+[ "$(grep -c 'name: "horizontal_cpr_rel_error"' "$WORK/history.txt")" -eq 2 ] \
+  || { echo "FAIL: /twin/error_history lacks the two versions"; head "$WORK/history.txt"; ok=0; }
+grep "twin: comparison" "$WORK/twin.log" | tail -2
 [ $ok -eq 1 ] || exit 1
 echo "PASS"

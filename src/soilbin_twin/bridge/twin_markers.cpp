@@ -73,56 +73,44 @@ TwinMarkers::TwinMarkers(TwinMarkerConfig config) : config_(std::move(config)) {
   }
 }
 
-int TwinMarkers::markTracers(const twin::TwinReplay& replay) {
-  const auto& sim = replay.simulation();
-  const auto& p = sim.positions();
-  const auto& ids = sim.ids();
-  const auto& clump = sim.sphereClump();
+std::vector<bool> tracerMask(const SphereView& spheres, const Eigen::Vector3d& sensor_m, double half_width_m) {
   int max_id = 0;
-  for (int id : ids) max_id = std::max(max_id, id);
-  tracer_by_id_.assign(max_id + 1, false);
-  if (replay.sensorClump() < 0) return 0;
-  const Eigen::Vector3d s = sim.clumpState(replay.sensorClump()).position;
-  int n = 0;
-  for (size_t i = 0; i < p.size(); ++i) {
-    if (clump[i] >= 0) continue;
-    if (std::abs(p[i].x() - s.x()) <= config_.tracer_half_width_m &&
-        std::abs(p[i].y() - s.y()) <= config_.tracer_half_width_m && p[i].z() > s.z()) {
-      tracer_by_id_[ids[i]] = true;
-      ++n;
-    }
-  }
-  return n;
+  for (int id : spheres.id) max_id = std::max(max_id, id);
+  std::vector<bool> mask(spheres.id.empty() ? 0 : max_id + 1, false);
+  const auto& p = spheres.position_m;
+  for (size_t i = 0; i < p.size(); ++i)
+    if (spheres.clump[i] < 0 && std::abs(p[i].x() - sensor_m.x()) <= half_width_m &&
+        std::abs(p[i].y() - sensor_m.y()) <= half_width_m && p[i].z() > sensor_m.z())
+      mask[spheres.id[i]] = true;
+  return mask;
 }
 
-visualization_msgs::MarkerArray TwinMarkers::particles(const twin::TwinReplay& replay, const ros::Time& stamp) const {
-  const auto& sim = replay.simulation();
-  const auto& p = sim.positions();
-  const auto& v = sim.velocities();
-  const auto& r = sim.radii();
-  const auto& ids = sim.ids();
-  const auto& clump = sim.sphereClump();
+visualization_msgs::MarkerArray particleMarkers(const TwinMarkerConfig& config, const std::vector<bool>& tracer_by_id,
+                                                const SphereView& spheres, const ros::Time& stamp) {
+  const auto& p = spheres.position_m;
+  const auto& r = spheres.radius_m;
+  const auto& ids = spheres.id;
+  const auto& clump = spheres.clump;
   double mean_r = 0.0;
   for (double x : r) mean_r += x;
   mean_r = r.empty() ? 0.005 : mean_r / r.size();
-  auto soil = sphereList(config_.frame_id, stamp, "soil", 2.0 * mean_r);
-  auto tracers = sphereList(config_.frame_id, stamp, "tracers", 2.0 * mean_r);
+  auto soil = sphereList(config.frame_id, stamp, "soil", 2.0 * mean_r);
+  auto tracers = sphereList(config.frame_id, stamp, "tracers", 2.0 * mean_r);
   tracers.color = rgba(1.0f, 0.9f, 0.0f);
-  auto sensor = sphereList(config_.frame_id, stamp, "sensor", 2.0 * mean_r);
+  auto sensor = sphereList(config.frame_id, stamp, "sensor", 2.0 * mean_r);
   sensor.color = rgba(0.6f, 0.3f, 0.0f);
   const int soil_count = static_cast<int>(std::count(clump.begin(), clump.end(), -1));
-  const int stride = std::max(1, (soil_count + config_.max_particles_shown - 1) / config_.max_particles_shown);
+  const int stride = std::max(1, (soil_count + config.max_particles_shown - 1) / config.max_particles_shown);
   for (size_t i = 0; i < p.size(); ++i) {
-    const Eigen::Vector3d q = replay.toBin(p[i]);
     if (clump[i] >= 0) {
-      sensor.points.push_back(point(q));
-    } else if (config_.section_view && q.y() < config_.section_y_m) {
+      sensor.points.push_back(point(p[i]));
+    } else if (config.section_view && p[i].y() < config.section_y_m) {
       continue;
-    } else if (ids[i] < static_cast<int>(tracer_by_id_.size()) && tracer_by_id_[ids[i]]) {
-      tracers.points.push_back(point(q));
+    } else if (ids[i] >= 0 && ids[i] < static_cast<int>(tracer_by_id.size()) && tracer_by_id[ids[i]]) {
+      tracers.points.push_back(point(p[i]));
     } else if (ids[i] % stride == 0) {
-      soil.points.push_back(point(q));
-      soil.colors.push_back(speedColour(v[i].norm() / config_.speed_scale_mps));
+      soil.points.push_back(point(p[i]));
+      soil.colors.push_back(speedColour(spheres.velocity_mps[i].norm() / config.speed_scale_mps));
     }
   }
   visualization_msgs::MarkerArray a;
@@ -131,6 +119,54 @@ visualization_msgs::MarkerArray TwinMarkers::particles(const twin::TwinReplay& r
     a.markers.push_back(*m);
   }
   return a;
+}
+
+visualization_msgs::Marker meshMarker(const TwinMarkerConfig& config, int index, const std::string& stl_path,
+                                      const Eigen::Vector3d& position_m, const Eigen::Quaterniond& orientation,
+                                      const ros::Time& stamp) {
+  visualization_msgs::Marker m;
+  m.header.frame_id = config.frame_id;
+  m.header.stamp = stamp;
+  m.ns = "tools";
+  m.id = index;
+  m.type = visualization_msgs::Marker::MESH_RESOURCE;
+  m.action = visualization_msgs::Marker::ADD;
+  m.mesh_resource = TwinMarkers::meshResource(stl_path);
+  m.pose.position = point(position_m);
+  m.pose.orientation.w = orientation.w();
+  m.pose.orientation.x = orientation.x();
+  m.pose.orientation.y = orientation.y();
+  m.pose.orientation.z = orientation.z();
+  m.scale.x = m.scale.y = m.scale.z = 1.0;  // STL in metres
+  m.color = index == 0 ? rgba(0.62f, 0.72f, 1.0f) : rgba(0.5f, 0.6f, 0.85f);  // steel blue: off the speed scale
+  return m;
+}
+
+namespace {
+
+SphereView sphereView(const twin::TwinReplay& replay) {
+  const auto& sim = replay.simulation();
+  SphereView v;
+  for (const auto& p : sim.positions()) v.position_m.push_back(replay.toBin(p));
+  v.velocity_mps = sim.velocities();
+  v.radius_m = sim.radii();
+  v.id = sim.ids();
+  v.clump = sim.sphereClump();
+  return v;
+}
+
+}  // namespace
+
+int TwinMarkers::markTracers(const twin::TwinReplay& replay) {
+  tracer_by_id_.clear();
+  if (replay.sensorClump() < 0) return 0;
+  const Eigen::Vector3d s = replay.toBin(replay.simulation().clumpState(replay.sensorClump()).position);
+  tracer_by_id_ = tracerMask(sphereView(replay), s, config_.tracer_half_width_m);
+  return static_cast<int>(std::count(tracer_by_id_.begin(), tracer_by_id_.end(), true));
+}
+
+visualization_msgs::MarkerArray TwinMarkers::particles(const twin::TwinReplay& replay, const ros::Time& stamp) const {
+  return particleMarkers(config_, tracer_by_id_, sphereView(replay), stamp);
 }
 
 visualization_msgs::MarkerArray TwinMarkers::tools(const twin::TwinReplay& replay,
@@ -143,22 +179,8 @@ visualization_msgs::MarkerArray TwinMarkers::tools(const twin::TwinReplay& repla
   visualization_msgs::MarkerArray a;
   for (size_t k = 0; k < meshes.size(); ++k) {
     const auto& kin = replay.simulation().meshKinematics(meshes[k]);
-    visualization_msgs::Marker m;
-    m.header.frame_id = config_.frame_id;
-    m.header.stamp = stamp;
-    m.ns = "tools";
-    m.id = static_cast<int>(k);
-    m.type = visualization_msgs::Marker::MESH_RESOURCE;
-    m.action = visualization_msgs::Marker::ADD;
-    m.mesh_resource = meshResource(mesh_files[k]);
-    m.pose.position = point(replay.toBin(kin.position));
-    m.pose.orientation.w = kin.orientation.w();
-    m.pose.orientation.x = kin.orientation.x();
-    m.pose.orientation.y = kin.orientation.y();
-    m.pose.orientation.z = kin.orientation.z();
-    m.scale.x = m.scale.y = m.scale.z = 1.0;  // STL in metres
-    m.color = k == 0 ? rgba(0.62f, 0.72f, 1.0f) : rgba(0.5f, 0.6f, 0.85f);  // steel blue: off the speed scale
-    a.markers.push_back(m);
+    a.markers.push_back(
+        meshMarker(config_, static_cast<int>(k), mesh_files[k], replay.toBin(kin.position), kin.orientation, stamp));
   }
   return a;
 }

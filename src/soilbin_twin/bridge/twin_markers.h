@@ -29,6 +29,32 @@ struct TwinMarkerConfig {
 /// figures; `fraction` = speed / speed_scale, clamped to [0, 1].
 std_msgs::ColorRGBA speedColour(double fraction);
 
+/// A bed's spheres in plain arrays (bin frame), index i the same sphere in each; `clump` is
+/// the clump index of a sphere or −1 for soil. What particleMarkers() draws.
+struct SphereView {
+  std::vector<Eigen::Vector3d> position_m, velocity_mps;
+  std::vector<double> radius_m;
+  std::vector<int> id, clump;
+};
+
+/// Ids of the soil spheres (clump −1) within `half_width_m` of `sensor_m` in x and y and
+/// above it: the tracer layer, as a mask indexed by id (size max id + 1).
+std::vector<bool> tracerMask(const SphereView& spheres, const Eigen::Vector3d& sensor_m, double half_width_m);
+
+/// `/twin/particles` from plain arrays: "soil" (SPHERE_LIST coloured by speed, every
+/// stride-th id kept, stride = ceil(soil spheres / max_particles_shown)), "tracers"
+/// (yellow, never decimated) and "sensor" (clump spheres, brown, never cut by the
+/// section); an empty list is sent as DELETE. Sphere diameter = 2 × mean radius.
+visualization_msgs::MarkerArray particleMarkers(const TwinMarkerConfig& config, const std::vector<bool>& tracer_by_id,
+                                                const SphereView& spheres, const ros::Time& stamp);
+
+/// One `/twin/tools` marker: MESH_RESOURCE `TwinMarkers::meshResource(stl_path)` with id
+/// `index` in namespace "tools" at `position_m`/`orientation` (bin frame), scale 1 (STL in
+/// metres), steel blue (off the speed scale; the measured tool, index 0, lighter).
+visualization_msgs::Marker meshMarker(const TwinMarkerConfig& config, int index, const std::string& stl_path,
+                                      const Eigen::Vector3d& position_m, const Eigen::Quaterniond& orientation,
+                                      const ros::Time& stamp);
+
 /// Builds the twin's rviz markers from the simulation state of a prepared TwinReplay.
 /// Tracers are the soil spheres that lie above the sensor clump (within
 /// `tracer_half_width_m` of it in x and y) when `markTracers()` is called after prepare();

@@ -6,12 +6,17 @@
 
 #include <algorithm>
 #include <chrono>
+#include <fstream>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <set>
 
 #include "soilbin_twin/bridge/msg_conversion.h"
 #include "soilbin_twin/bridge/params.h"
 #include "soilbin_twin/bridge/pass_bag.h"
+#include "soilbin_twin/compare/paper_metrics.h"
+#include "soilbin_twin/compare/resolved_residuals.h"
 #include "soilbin_twin/dem/scene_config.h"
 #include "soilbin_twin/fusion/trajectory_fusion.h"
 
@@ -61,7 +66,158 @@ double wallNow() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
+/// Count of `samples` with a time inside [start, end].
+template <class Samples>
+std::size_t inPass(const Samples& samples, double start_s, double end_s) {
+  return static_cast<std::size_t>(std::count_if(samples.begin(), samples.end(), [&](const auto& s) {
+    return s.time_s >= start_s && s.time_s <= end_s;
+  }));
+}
+
+/// The signals of `s` that fall into group `g` (hp, sweep, vp, trajectory), the others empty;
+/// pass and trajectory samples limited to cart positions in [x_lo, x_hi].
+compare::PassSignals onlyGroup(const compare::PassSignals& s, const std::string& g, double x_lo, double x_hi) {
+  compare::PassSignals o;
+  const auto cut = [&](const std::vector<double>& x, const auto& y, std::vector<double>& ox, auto& oy) {
+    for (std::size_t i = 0; i < x.size(); ++i)
+      if (x[i] >= x_lo && x[i] <= x_hi) {
+        ox.push_back(x[i]);
+        oy.push_back(y[i]);
+      }
+  };
+  if (g == "hp") cut(s.hp_x_m, s.hp_cpr_pa, o.hp_x_m, o.hp_cpr_pa);
+  if (g == "sweep") cut(s.sweep_x_m, s.sweep_force_n, o.sweep_x_m, o.sweep_force_n);
+  if (g == "vp") o.vp = s.vp;
+  if (g == "trajectory") cut(s.sensor_cart_x_m, s.sensor_position_m, o.sensor_cart_x_m, o.sensor_position_m);
+  return o;
+}
+
+void addGroup(compare::PassSignals& to, const compare::PassSignals& g) {
+  to.hp_x_m.insert(to.hp_x_m.end(), g.hp_x_m.begin(), g.hp_x_m.end());
+  to.hp_cpr_pa.insert(to.hp_cpr_pa.end(), g.hp_cpr_pa.begin(), g.hp_cpr_pa.end());
+  to.sweep_x_m.insert(to.sweep_x_m.end(), g.sweep_x_m.begin(), g.sweep_x_m.end());
+  to.sweep_force_n.insert(to.sweep_force_n.end(), g.sweep_force_n.begin(), g.sweep_force_n.end());
+  to.vp.insert(to.vp.end(), g.vp.begin(), g.vp.end());
+  to.sensor_cart_x_m.insert(to.sensor_cart_x_m.end(), g.sensor_cart_x_m.begin(), g.sensor_cart_x_m.end());
+  to.sensor_position_m.insert(to.sensor_position_m.end(), g.sensor_position_m.begin(), g.sensor_position_m.end());
+}
+
 }  // namespace
+
+void checkPassForTwin(const core::PassRecord& pass, const std::string& tool, const PassTopics& topics) {
+  const auto [start, end] = pass.passBounds();  // throws: no START/END on /run/events
+  const auto missing = [&](const std::string& topic, const std::string& why) {
+    return std::runtime_error(pass.source + ": no " + topic + " samples in pass " + std::to_string(start.pass_id) +
+                              " (" + why + ")");
+  };
+  if (inPass(pass.cart, start.time_s, end.time_s) == 0)
+    throw missing(topics.cart, "the cart motion the twin's tool follows");
+  if (tool == "hp" && inPass(pass.hp_cone, start.time_s, end.time_s) == 0)
+    throw missing(topics.hp_cone, "the HP cone gauge the twin's cone force is compared with");
+  if (tool == "sweep" && inPass(pass.sweep, start.time_s, end.time_s) == 0)
+    throw missing(topics.sweep, "the sweep gauge the twin's draught force is compared with");
+  if (tool == "vp" && inPass(pass.vp, start.time_s, end.time_s) == 0)
+    throw missing(topics.vp, "the vertical penetrometer gauge the twin's cone force is compared with");
+}
+
+core::PassRecord readTwinPass(const std::string& bag, const std::string& tool) {
+  core::PassRecord rec = readPassBag(bag);
+  checkPassForTwin(rec, tool);
+  return rec;
+}
+
+Metric toMetricMsg(const compare::Metric& m) {
+  Metric o;
+  o.name = m.name;
+  o.measured = m.measured;
+  o.simulated = m.simulated;
+  o.error = m.error;
+  o.unit = m.unit;
+  o.window = m.window;
+  return o;
+}
+
+std::vector<compare::Metric> comparisonSoFar(const compare::PassSignals& measured, const core::TruthRun& twin_so_far,
+                                             double covered_from_m, double covered_to_m,
+                                             const compare::CompareConfig& config,
+                                             std::vector<std::string>* skipped) {
+  std::vector<compare::Metric> out;
+  const auto skip = [&](const std::string& what) {
+    if (skipped) skipped->push_back(what);
+  };
+  compare::PassSignals sim;
+  try {
+    if (twin_so_far.x().size() < 2 || !(covered_to_m > covered_from_m)) {
+      skip("all: the twin has not covered any of the pass yet");
+      return out;
+    }
+    sim = compare::PassSignals::fromTruthRun(twin_so_far, config.hp_cone_area_m2, config.vp_cone_area_m2);
+  } catch (const std::exception& e) {
+    skip(std::string("all: ") + e.what());
+    return out;
+  }
+  const double lo = covered_from_m, hi = covered_to_m;
+  compare::PassSignals m_all, s_all;
+  for (const std::string g : {"hp", "sweep", "vp", "trajectory"}) {
+    const auto m = onlyGroup(measured, g, lo, hi);
+    const auto s = onlyGroup(sim, g, lo, hi);
+    const bool m_has = m.hasHp() || m.hasSweep() || m.hasVp() || m.hasTrajectory();
+    const bool s_has = s.hasHp() || s.hasSweep() || s.hasVp() || s.hasTrajectory();
+    if (!m_has || !s_has) {
+      if (m_has != s_has) skip(g + ": only the " + (m_has ? "measurement" : "twin") + " has it so far");
+      continue;
+    }
+    try {
+      compare::computePaperMetrics(m, s, config);
+      compare::resolveResiduals(m, s, config);
+      addGroup(m_all, m);
+      addGroup(s_all, s);
+    } catch (const std::exception& e) {
+      skip(g + ": " + e.what());
+    }
+  }
+  try {
+    if (!(m_all.hasHp() || m_all.hasSweep() || m_all.hasVp() || m_all.hasTrajectory())) return out;
+    out = compare::computePaperMetrics(m_all, s_all, config).metrics;
+    const auto r = compare::resolveResiduals(m_all, s_all, config);
+    out.insert(out.end(), r.metrics.begin(), r.metrics.end());
+  } catch (const std::exception& e) {  // each group passed alone; keep the node alive anyway
+    out.clear();
+    skip(std::string("all: ") + e.what());
+  }
+  return out;
+}
+
+MetricArray errorHistoryMsg(const compare::ModelLedger& ledger) {
+  // (name, window) pairs in order of first appearance; names held with several windows.
+  std::vector<std::pair<std::string, std::string>> keys;
+  std::map<std::string, std::set<std::string>> windows;
+  for (const auto& v : ledger.versions())
+    for (const auto& m : v.metrics) {
+      if (std::find(keys.begin(), keys.end(), std::make_pair(m.name, m.window)) == keys.end())
+        keys.emplace_back(m.name, m.window);
+      windows[m.name].insert(m.window);
+    }
+  MetricArray a;  // header.stamp is left to the publisher
+  a.header.frame_id = "bin";
+  a.model_version = static_cast<int>(ledger.versions().size());
+  for (const auto& [name, window] : keys) {
+    const std::string shown = windows[name].size() > 1 ? name + "@" + window : name;
+    for (const auto& [id, error] : ledger.errorHistory(name, window)) {
+      const auto* v = ledger.find(id);
+      for (const auto& m : v->metrics)
+        if (m.name == name && m.window == window) {
+          Metric x = toMetricMsg(m);
+          x.name = shown;
+          x.window = id;
+          x.error = error;
+          a.metrics.push_back(x);
+          break;
+        }
+    }
+  }
+  return a;
+}
 
 TwinNode::TwinNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh) {
   try {
@@ -85,6 +241,11 @@ void TwinNode::start(ros::NodeHandle nh, ros::NodeHandle pnh) {
   progress_period_s_ = rangedParam(pnh, "progress_period_s", 5.0, 0.1, 600.0, "s");
   hp_cone_area_m2_ = rangedParam(pnh, "hp_cone_area_m2", 3.33e-4, 1e-6, 1.0, "m^2");
   pnh.param("exit_when_done", exit_when_done_, false);
+  std::string compare_path, ledger_path;
+  pnh.param<std::string>("compare_config", compare_path, "");
+  pnh.param<std::string>("ledger", ledger_path, "");
+  // Empty: the built-in defaults, which are the values of config/compare.yaml.
+  compare_config_ = compare_path.empty() ? compare::CompareConfig() : compare::CompareConfig::loadFile(compare_path);
   TwinMarkerConfig mc;
   pnh.param("max_particles_shown", mc.max_particles_shown, mc.max_particles_shown);
   pnh.param("speed_scale_mps", mc.speed_scale_mps, mc.speed_scale_mps);
@@ -101,21 +262,37 @@ void TwinNode::start(ros::NodeHandle nh, ros::NodeHandle pnh) {
   tools_pub_ = nh.advertise<visualization_msgs::MarkerArray>("/twin/tools", 1, true);
   path_pub_ = nh.advertise<nav_msgs::Path>("/twin/sensor_path", 1, true);
   metrics_pub_ = nh.advertise<MetricArray>("/twin/metrics", 1, true);
+  if (!ledger_path.empty()) {
+    if (!std::ifstream(ledger_path))
+      throw std::runtime_error("parameter '" + pnh.resolveName("ledger") + "': cannot read " + ledger_path);
+    const auto ledger = compare::ModelLedger::open(ledger_path);
+    history_pub_ = nh.advertise<MetricArray>("/twin/error_history", 1, true);
+    auto h = errorHistoryMsg(ledger);
+    h.header.stamp = ros::Time::now();
+    history_pub_.publish(h);
+    ROS_INFO("twin: error history of %zu model versions (%zu entries) from %s on /twin/error_history",
+             ledger.versions().size(), h.metrics.size(), ledger_path.c_str());
+  }
   if (live_) {
     // Live: collect the pass between its run events; the fusion node publishes /fusion/path.
     subs_.push_back(nh.subscribe("/run/events", 20, &TwinNode::onEvent, this));
     subs_.push_back(nh.subscribe("/cart/state", 2000, &TwinNode::onCart, this));
     subs_.push_back(nh.subscribe("/hp/cone/resistance", 2000, &TwinNode::onCone, this));
+    subs_.push_back(nh.subscribe("/sweep/force", 2000, &TwinNode::onSweep, this));
+    subs_.push_back(nh.subscribe("/vp/resistance", 2000, &TwinNode::onVp, this));
     ROS_INFO("twin: live, waiting for a pass on /run/events (scenario %s)", scenario.c_str());
     return;
   }
-  measured_ = readPassBag(bag);
+  measured_ = readTwinPass(bag, config_.tool);
   ROS_INFO("twin: %s with %s (bed cache %s); preparing the bed", bag.c_str(), scenario.c_str(),
            config_.bed_cache_dir.c_str());
   prepareReplay();
   if (!fusion_config.empty()) {
     measured_path_pub_ = nh.advertise<nav_msgs::Path>("/fusion/path", 1, true);
-    publishMeasuredPath(fusion_config);
+    const auto fused = publishMeasuredPath(fusion_config);
+    prepareComparison(&fused);
+  } else {
+    prepareComparison(nullptr);
   }
   worker_ = std::thread([this] { run(); });
 }
@@ -157,7 +334,9 @@ void TwinNode::onEvent(const RunEvent::ConstPtr& e) {
     busy_ = true;
     worker_ = std::thread([this] {
       try {
+        checkPassForTwin(measured_, config_.tool);
         prepareReplay();
+        prepareComparison(nullptr);  // the live fusion node publishes the measured path
         run();
       } catch (const std::exception& ex) {
         ROS_ERROR("twin: %s not replayed: %s", measured_.source.c_str(), ex.what());
@@ -181,11 +360,41 @@ void TwinNode::onCone(const PenetrationResistance::ConstPtr& r) {
                                   r->resistance_pa, static_cast<bool>(r->valid)});
 }
 
+void TwinNode::onVp(const PenetrationResistance::ConstPtr& r) {
+  std::lock_guard<std::mutex> lock(live_mutex_);
+  if (in_pass_)
+    live_pass_.vp.push_back({r->header.stamp.toSec(), r->force_n, r->depth_m, r->displacement_m, r->resistance_pa,
+                             static_cast<bool>(r->valid)});
+}
+
+void TwinNode::onSweep(const geometry_msgs::WrenchStamped::ConstPtr& w) {
+  std::lock_guard<std::mutex> lock(live_mutex_);
+  if (in_pass_) live_pass_.sweep.push_back({w->header.stamp.toSec(), -w->wrench.force.x, 0.0, 0.0, 0.0, true});
+}
+
 TwinNode::~TwinNode() {
   if (worker_.joinable()) worker_.join();
 }
 
-void TwinNode::publishMeasuredPath(const std::string& fusion_config) {
+void TwinNode::prepareComparison(const fusion::FusionResult* fused) {
+  measured_signals_.reset();
+  skipped_logged_.clear();
+  try {
+    auto s = std::make_unique<compare::PassSignals>(compare::PassSignals::fromPassRecord(
+        measured_, compare_config_.hp_cone_area_m2, compare_config_.vp_cone_area_m2));
+    if (fused && !fused->points.empty()) {
+      std::vector<double> t;
+      for (const auto& p : fused->points) t.push_back(p.time_s);
+      s->setTrajectory(measured_, t, fused->positions());
+    }
+    measured_signals_ = std::move(s);
+  } catch (const std::exception& e) {
+    ROS_WARN("twin: no comparison metrics: the measured signals of %s cannot be compared: %s",
+             measured_.source.c_str(), e.what());
+  }
+}
+
+fusion::FusionResult TwinNode::publishMeasuredPath(const std::string& fusion_config) {
   const auto config = fusion::FusionConfig::loadFile(fusion_config);
   const auto [start, end] = measured_.passBounds();
   std::vector<fusion::ImuMeasurement> samples;
@@ -196,6 +405,7 @@ void TwinNode::publishMeasuredPath(const std::string& fusion_config) {
   measured_path_pub_.publish(toPath(r, "bin"));
   ROS_INFO("twin: measured sensor path fused from %zu IMU samples (%zu points) on /fusion/path", samples.size(),
            r.points.size());
+  return r;
 }
 
 double TwinNode::measuredConeForceMean(double x_from_m, double x_to_m) const {
@@ -276,6 +486,7 @@ void TwinNode::run() {
   } catch (const std::exception& e) {
     if (live_) throw;
     ROS_FATAL("twin: replay failed: %s", e.what());
+    failed_ = true;
     ros::shutdown();
   }
 }
@@ -315,6 +526,20 @@ void TwinNode::publishSnapshot(bool final_result) {
   a.metrics.push_back(metric("bulk_density", nan, replay_->bed().bulk_density_kg_per_m3, "kg/m^3", "bed"));
   a.metrics.push_back(metric("coordination_number", nan, sim.coordinationNumber(), "", "now"));
   a.metrics.push_back(metric("replay_progress", nan, 100.0 * replay_->progress().fraction, "%", "now"));
+  if (measured_signals_) {
+    std::vector<std::string> skipped;
+    try {  // record() of the rows so far; comparisonSoFar() itself never throws
+      for (const auto& m : comparisonSoFar(*measured_signals_, replay_->record(), x_first_m_, x_now, compare_config_,
+                                            &skipped))
+        a.metrics.push_back(toMetricMsg(m));
+    } catch (const std::exception& e) {
+      skipped.push_back(std::string("all: ") + e.what());
+    }
+    std::string line;
+    for (const auto& s : skipped) line += (line.empty() ? "" : "; ") + s;
+    if (line != skipped_logged_ && !line.empty()) ROS_INFO("twin: comparison metrics not yet available: %s", line.c_str());
+    skipped_logged_ = line;
+  }
   metrics_pub_.publish(a);
 }
 

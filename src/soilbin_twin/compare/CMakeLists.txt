@@ -6,6 +6,7 @@ add_library(soilbin_compare
   compare_config.cpp
   curve_math.cpp
   diagnosis.cpp
+  diagnosis_loop.cpp
   model_ledger.cpp
   paper_metrics.cpp
   pass_signals.cpp

@@ -213,7 +213,10 @@ AttributionResult attributeResidual(const ResidualVector& baseline, const std::v
   std::vector<bool> detectable(static_cast<std::size_t>(K));
   Eigen::MatrixXd Sd = St;
   for (Eigen::Index k = 0; k < K; ++k) {
-    detectable[static_cast<std::size_t>(k)] = St.col(k).squaredNorm() >= std::max(cfg.min_fingerprint_chi2, 1e-300);
+    // Detectable: the change the probed step makes (s̃·step, not s̃ per parameter unit, which
+    // depends on the unit) stands out of the noise.
+    const double step = fps[static_cast<std::size_t>(k)].step;
+    detectable[static_cast<std::size_t>(k)] = St.col(k).squaredNorm() * step * step >= std::max(cfg.min_fingerprint_chi2, 1e-300);
     if (!detectable[static_cast<std::size_t>(k)]) Sd.col(k).setZero();
   }
   const Eigen::VectorXd a = K > 0 ? nnls(Sd, rt) : Eigen::VectorXd();

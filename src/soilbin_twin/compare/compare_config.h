@@ -72,7 +72,8 @@ struct AttributionConfig {
   double significance_sigma = 3.0;
   /// Two whitened fingerprints with |cos| above this are reported as ambiguous.
   double degenerate_cosine = 0.98;
-  /// A fingerprint whose whitened norm² is below this is "not detectable" (no signature).
+  /// A fingerprint whose whitened change at its probed step, ‖s̃·step‖², is below this is
+  /// "not detectable" (no signature above the noise).
   double min_fingerprint_chi2 = 1.0;
   std::vector<std::string> validate() const;
 };

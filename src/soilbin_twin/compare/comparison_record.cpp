@@ -61,7 +61,7 @@ std::string ComparisonRecord::toYaml() const {
     for (const auto& c : a.ranking) {
       e << YAML::Flow << YAML::BeginMap << YAML::Key << "effect" << YAML::Value << c.effect << YAML::Key
         << "parameter" << YAML::Value << c.parameter << YAML::Key << "score" << YAML::Value << c.score
-        << YAML::Key << "confidence" << YAML::Value << c.confidence << YAML::Key << "fraction_alone"
+        << YAML::Key << "threshold" << YAML::Value << c.threshold << YAML::Key << "confidence" << YAML::Value << c.confidence << YAML::Key << "fraction_alone"
         << YAML::Value << c.fraction_alone << YAML::Key << "fraction_joint" << YAML::Value << c.fraction_joint
         << YAML::Key << "amplitude" << YAML::Value << c.amplitude << YAML::Key << "significant" << YAML::Value
         << c.significant << YAML::Key << "detectable" << YAML::Value << c.detectable << YAML::Key

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "soilbin_twin/compare/resolved_residuals.h"
+#include "soilbin_twin/core/yaml_config.h"
 
 namespace soilbin_twin::compare {
 
@@ -72,18 +73,34 @@ DiagnosisResult diagnose(const PassSignals& measured, const TwinRunner& twin, co
   out.baseline = resolveResiduals(measured, twin(plan.enabled, plan.baseline_seed), config).residual;
   ++out.twin_runs;
   std::vector<ResidualVector> reps;
+  auto failed = [&](const std::string& what, const std::exception& e) {
+    out.failures.push_back(what + ": " + e.what());
+    say("  " + what + " FAILED, left out: " + e.what());
+  };
   for (unsigned s : plan.replicate_seeds) {
     say(tag() + "replicate bed, seed " + std::to_string(s));
-    reps.push_back(resolveResiduals(measured, twin(plan.enabled, s), config).residual);
     ++out.twin_runs;
+    try {
+      reps.push_back(resolveResiduals(measured, twin(plan.enabled, s), config).residual);
+    } catch (const std::exception& e) {
+      failed("replicate seed " + std::to_string(s), e);
+    }
   }
+  if (static_cast<int>(reps.size()) < config.noise.min_replicates)
+    throw std::runtime_error("diagnosis: only " + std::to_string(reps.size()) + " replicate beds ran, " +
+                             std::to_string(config.noise.min_replicates) + " needed for a noise floor");
   out.noise = NoiseFloor::fromReplicates(reps, config.noise);
   for (const auto& c : plan.candidates) {
-    say(tag() + "fingerprint " + c.effect + " " + c.parameter + " = " + std::to_string(c.step));
-    const auto on = resolveResiduals(measured, twin(withEffect(plan.enabled, c, c.step), plan.baseline_seed), config);
+    say(tag() + "fingerprint " + c.effect + " " + c.parameter + " = " + core::formatNumber(c.step));
     ++out.twin_runs;
-    out.fingerprints.push_back(Fingerprint::fromRuns(c.effect, c.parameter, c.step, out.baseline, on.residual));
+    try {
+      const auto on = resolveResiduals(measured, twin(withEffect(plan.enabled, c, c.step), plan.baseline_seed), config);
+      out.fingerprints.push_back(Fingerprint::fromRuns(c.effect, c.parameter, c.step, out.baseline, on.residual));
+    } catch (const std::exception& e) {
+      failed("fingerprint " + c.effect, e);
+    }
   }
+  if (out.fingerprints.empty()) throw std::runtime_error("diagnosis: every fingerprint run failed");
   out.attribution = attributeResidual(out.baseline, out.fingerprints, out.noise, config.attribution);
   say(out.attribution.summary);
   return out;

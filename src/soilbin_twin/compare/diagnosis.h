@@ -43,9 +43,15 @@ struct DiagnosisResult {
   std::vector<Fingerprint> fingerprints;
   AttributionResult attribution;
   int twin_runs = 0;                  ///< twin (DEM) evaluations spent
+  /// Runs that failed (a blown-up DEM, ...): "replicate seed 5: <why>", "fingerprint
+  /// <effect>: <why>". A failed replicate is left out of the noise floor (the diagnosis
+  /// stops if fewer than min_replicates remain); a failed candidate is left out of the
+  /// attribution. A failed baseline stops the diagnosis.
+  std::vector<std::string> failures;
 };
 
-/// Baseline → replicates → fingerprints → attribution (attribution.h). Progress lines go to
+/// Baseline → replicates → fingerprints → attribution (attribution.h); failed replicate and
+/// fingerprint runs are reported in `failures` and left out. Progress lines go to
 /// `progress` when given.
 DiagnosisResult diagnose(const PassSignals& measured, const TwinRunner& twin, const DiagnosisPlan& plan,
                          const CompareConfig& config,

@@ -112,8 +112,13 @@ PaperMetrics computePaperMetrics(const PassSignals& measured, const PassSignals&
     m.metrics.push_back({"vertical_cpr_l2", mean(vm), mean(vs), *m.vertical_cpr_l2_pct, "Pa", "whole"});
   }
   if (measured.hasTrajectory() && simulated.hasTrajectory()) {
-    m.trajectory_mean_deviation_pct =
-        trajectoryMeanDeviationPct(measured.sensor_position_m, simulated.sensor_position_m);
+    // Both paths from a common start: the twin's sensor settles a few millimetres during
+    // trench-and-place, the measured start is where the sensor was buried (the paper fixed
+    // the measured start by hand); the metric is about the motion, not the placement.
+    std::vector<Eigen::Vector3d> aligned = simulated.sensor_position_m;
+    const Eigen::Vector3d shift = measured.sensor_position_m.front() - simulated.sensor_position_m.front();
+    for (auto& p : aligned) p += shift;
+    m.trajectory_mean_deviation_pct = trajectoryMeanDeviationPct(measured.sensor_position_m, aligned);
     const double L = pathLength(measured.sensor_position_m);
     m.metrics.push_back({"trajectory_mean_deviation", L, pathLength(simulated.sensor_position_m),
                          *m.trajectory_mean_deviation_pct, "m", "whole"});

@@ -21,7 +21,8 @@ struct PaperMetrics {
   /// 100·(1 − r) of the mean CPR–depth curves on the common depth grid [%] (paper §2.9).
   std::optional<double> vertical_cpr_correlation_error_pct;
   /// Mean nearest-point distance of the simulated sensor path to the measured one over the
-  /// measured path length [%] (paper §2.7).
+  /// measured path length [%] (paper §2.7), the simulated path shifted to start where the
+  /// measured one starts.
   std::optional<double> trajectory_mean_deviation_pct;
   /// Max and average of the metrics present [%] (Table 4 rows 5 and 6; the average per
   /// CompareConfig::table4_average).

@@ -1,7 +1,10 @@
 // SPDX-License-Identifier: MIT
 #include "soilbin_twin/compare/pass_signals.h"
 
+#include <yaml-cpp/yaml.h>
+
 #include <algorithm>
+#include <fstream>
 #include <cmath>
 #include <map>
 #include <stdexcept>
@@ -127,6 +130,50 @@ void PassSignals::setTrajectory(const core::PassRecord& record, const std::vecto
     sensor_position_m.push_back(position_m[i]);
   }
   check("setTrajectory");
+}
+
+}  // namespace soilbin_twin::compare
+
+namespace soilbin_twin::compare {
+namespace {
+void emitList(YAML::Emitter& e, const char* key, const std::vector<double>& v) {
+  e << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginSeq;
+  for (double x : v) e << x;
+  e << YAML::EndSeq;
+}
+}  // namespace
+
+std::string PassSignals::toYaml(const std::string& label, const std::string& description) const {
+  YAML::Emitter e;
+  e.SetDoublePrecision(9);
+  e << YAML::BeginMap << YAML::Key << "format" << YAML::Value << "soilbin_pass_signals" << YAML::Key << "version"
+    << YAML::Value << 1 << YAML::Key << "label" << YAML::Value << label << YAML::Key << "description" << YAML::Value
+    << YAML::DoubleQuoted << description;
+  e << YAML::Key << "hp" << YAML::Value << YAML::BeginMap;
+  emitList(e, "x_m", hp_x_m);
+  emitList(e, "cpr_pa", hp_cpr_pa);
+  e << YAML::EndMap << YAML::Key << "sweep" << YAML::Value << YAML::BeginMap;
+  emitList(e, "x_m", sweep_x_m);
+  emitList(e, "force_n", sweep_force_n);
+  e << YAML::EndMap << YAML::Key << "vp" << YAML::Value << YAML::BeginSeq;
+  for (const auto& c : vp) {
+    e << YAML::BeginMap << YAML::Key << "x_m" << YAML::Value << c.x_m << YAML::Key << "y_m" << YAML::Value << c.y_m;
+    emitList(e, "depth_m", c.depth_m);
+    emitList(e, "cpr_pa", c.cpr_pa);
+    e << YAML::EndMap;
+  }
+  e << YAML::EndSeq << YAML::Key << "trajectory" << YAML::Value << YAML::BeginMap;
+  emitList(e, "cart_x_m", sensor_cart_x_m);
+  e << YAML::Key << "position_m" << YAML::Value << YAML::BeginSeq;
+  for (const auto& p : sensor_position_m) e << YAML::Flow << YAML::BeginSeq << p.x() << p.y() << p.z() << YAML::EndSeq;
+  e << YAML::EndSeq << YAML::EndMap << YAML::EndMap;
+  return std::string(e.c_str()) + "\n";
+}
+
+void PassSignals::save(const std::string& path, const std::string& label, const std::string& description) const {
+  std::ofstream f(path);
+  f << toYaml(label, description);
+  if (!f) throw std::runtime_error("cannot write pass signals to '" + path + "'");
 }
 
 }  // namespace soilbin_twin::compare

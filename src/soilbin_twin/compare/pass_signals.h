@@ -50,6 +50,21 @@ struct PassSignals {
   static PassSignals fromPassRecord(const core::PassRecord& record, double hp_cone_area_m2,
                                     double vp_cone_area_m2);
 
+  /// YAML for the report (format `soilbin_pass_signals`, version 1; all SI, bin frame):
+  /// ```yaml
+  /// format: soilbin_pass_signals
+  /// version: 1
+  /// label: measured            # or the model version id
+  /// description: "..."
+  /// hp: {x_m: [...], cpr_pa: [...]}
+  /// sweep: {x_m: [...], force_n: [...]}
+  /// vp: [{x_m: 0.5, y_m: 0.0, depth_m: [...], cpr_pa: [...]}, ...]
+  /// trajectory: {cart_x_m: [...], position_m: [[x, y, z], ...]}
+  /// ```
+  std::string toYaml(const std::string& label, const std::string& description) const;
+  /// Writes toYaml() to `path`; throws std::runtime_error naming it when it cannot.
+  void save(const std::string& path, const std::string& label, const std::string& description) const;
+
   /// Set the sensor trajectory from fused positions at ROS times `time_s`, mapping each time
   /// to the HP position by linear interpolation of the record's cart samples.
   void setTrajectory(const core::PassRecord& record, const std::vector<double>& time_s,

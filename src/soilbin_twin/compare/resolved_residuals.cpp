@@ -193,7 +193,7 @@ ResolvedResiduals resolveResiduals(const PassSignals& measured, const PassSignal
         for (std::size_t i = 0; i < n; ++i)
           if (phase[i] == p) {
             sm += pm[i][a] - pm[0][a];
-            ss += ps[i][a] - pm[0][a];
+            ss += ps[i][a] - ps[0][a];  // displacements from each path's own start (paper_metrics.cpp)
             ++cnt;
           }
         if (cnt == 0) continue;

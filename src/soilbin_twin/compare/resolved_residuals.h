@@ -21,7 +21,7 @@ namespace soilbin_twin::compare {
 /// | hp_cpr      | hp_cpr/ramp, /steady, /end_wall, /bin_00..B-1 | (mean_s − mean_m) / |measured steady mean CPR| |
 /// | sweep       | sweep/ramp, /steady, /end_wall, /bin_00..B-1  | (mean_s − mean_m) / |measured steady mean force| |
 /// | vp_cpr      | vp_cpr/band_00..D-1                        | (mean_s − mean_m) over the band's depth grid / |measured mean CPR over all depths| |
-/// | trajectory  | trajectory/<phase>/<axis>, phase in approach, push, side, fall_back; axis x, y, z | mean over the phase's cart grid of (p_s − p_m)·axis / measured path length |
+/// | trajectory  | trajectory/<phase>/<axis>, phase in approach, push, side, fall_back; axis x, y, z | mean over the phase's cart grid of ((p_s − p_s0) − (p_m − p_m0))·axis / measured path length (displacements from each path's start) |
 ///
 /// Windows: ramp [start, ramp_end), steady [ramp_end, end_wall_start), end_wall
 /// [end_wall_start, end]; bin i [start + i·w, start + (i+1)·w). Window means are over the

@@ -87,21 +87,11 @@ double TriangleSoup::volume() const {
   return v;
 }
 
-std::vector<std::pair<std::string, TriangleSoup>> makeToolMeshes(const ToolDimensions& d) {
-  std::vector<std::pair<std::string, TriangleSoup>> out;
-  const int n = d.segments;
-  // HP: tip at the origin pointing +x; base at x = −h.
-  const double hp_r = d.hp_cone_base_diameter_m / 2;
-  const double hp_h = hp_r / std::tan(d.hp_cone_angle_deg / 2 * M_PI / 180.0);
-  out.emplace_back("hp_cone", cone(V::Zero(), -V::UnitX(), hp_r, hp_h, n));
-  TriangleSoup hp_body = cylinder(V(-hp_h, 0, 0), V(-hp_h - d.hp_rod_length_m, 0, 0), d.hp_rod_diameter_m / 2, n);
-  const double front = -hp_h - d.hp_rod_length_m;
-  hp_body.append(box(V(front - d.hp_body_length_m, -d.hp_body_width_m / 2, -0.03),
-                     V(front, d.hp_body_width_m / 2, -0.03 + d.hp_body_height_m)));
-  out.emplace_back("hp_body", hp_body);
-  // Sweep: V blade (a chevron plate), tip at the origin, wings swept back symmetric in y,
-  // plus a shank on top of its middle.
-  const double half = d.sweep_width_m / 2, back = half * std::tan(d.sweep_wing_sweepback_deg * M_PI / 180.0);
+namespace {
+/// Sweep: V blade (a chevron plate) of span `width_m`, tip at the origin, wings swept back
+/// symmetric in y, plus a shank on top of its middle.
+TriangleSoup sweepSoup(const ToolDimensions& d, double width_m) {
+  const double half = width_m / 2, back = half * std::tan(d.sweep_wing_sweepback_deg * M_PI / 180.0);
   const double t = d.sweep_blade_thickness_m, c = d.sweep_wing_chord_m;
   // Outline counter-clockwise seen from +z; the notch (−c, 0) sees every other corner.
   const std::array<V, 6> outline = {V(0, 0, 0),         V(-back, half, 0), V(-back - c, half, 0),
@@ -120,7 +110,24 @@ std::vector<std::pair<std::string, TriangleSoup>> makeToolMeshes(const ToolDimen
   }
   sweep.append(box(V(-c + 0.005, -d.sweep_shank_width_m / 2, t),
                    V(-c + 0.005 + d.sweep_shank_length_m, d.sweep_shank_width_m / 2, t + d.sweep_shank_height_m)));
-  out.emplace_back("sweep", sweep);
+  return sweep;
+}
+}  // namespace
+
+std::vector<std::pair<std::string, TriangleSoup>> makeToolMeshes(const ToolDimensions& d) {
+  std::vector<std::pair<std::string, TriangleSoup>> out;
+  const int n = d.segments;
+  // HP: tip at the origin pointing +x; base at x = −h.
+  const double hp_r = d.hp_cone_base_diameter_m / 2;
+  const double hp_h = hp_r / std::tan(d.hp_cone_angle_deg / 2 * M_PI / 180.0);
+  out.emplace_back("hp_cone", cone(V::Zero(), -V::UnitX(), hp_r, hp_h, n));
+  TriangleSoup hp_body = cylinder(V(-hp_h, 0, 0), V(-hp_h - d.hp_rod_length_m, 0, 0), d.hp_rod_diameter_m / 2, n);
+  const double front = -hp_h - d.hp_rod_length_m;
+  hp_body.append(box(V(front - d.hp_body_length_m, -d.hp_body_width_m / 2, -0.03),
+                     V(front, d.hp_body_width_m / 2, -0.03 + d.hp_body_height_m)));
+  out.emplace_back("hp_body", hp_body);
+  out.emplace_back("sweep", sweepSoup(d, d.sweep_width_m));
+  out.emplace_back("sweep_small", sweepSoup(d, d.sweep_small_width_m));
   // VP: tip at the origin pointing −z; rod above the base.
   const double vp_r = d.vp_cone_base_diameter_m / 2;
   const double vp_h = vp_r / std::tan(d.vp_cone_angle_deg / 2 * M_PI / 180.0);

@@ -32,6 +32,9 @@ struct ToolDimensions {
   double hp_body_height_m = 0.45;      ///< from 0.03 m below the cone axis upwards
   // Sweep: symmetric V blade on a shank (dimensions assumed; Fig. 3b is not in the text).
   double sweep_width_m = 0.30;
+  /// The same sweep with a narrower span for the small test/demo beds (sweep_small.stl):
+  /// the 0.3 m blade does not fit a bed of a few thousand spheres.
+  double sweep_small_width_m = 0.08;
   double sweep_wing_sweepback_deg = 35.0;  ///< wing edge behind the y axis
   double sweep_wing_chord_m = 0.06;
   double sweep_blade_thickness_m = 0.006;
@@ -46,7 +49,8 @@ struct ToolDimensions {
   int segments = 12;                   ///< facets around each cone and rod (coarser than a particle: see README)
 };
 
-/// The meshes of one scenario: name → surface. Names: hp_cone, hp_body, sweep, vp_cone, vp_rod.
+/// The meshes of one scenario: name → surface. Names: hp_cone, hp_body, sweep, sweep_small,
+/// vp_cone, vp_rod.
 std::vector<std::pair<std::string, TriangleSoup>> makeToolMeshes(const ToolDimensions& d = {});
 
 /// ASCII STL text of a surface (`solid <name>` ... `endsolid <name>`), 9 significant digits.

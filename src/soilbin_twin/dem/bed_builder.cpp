@@ -6,12 +6,15 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <unordered_map>
 #include <vector>
+
+#include <unistd.h>
 
 namespace soilbin_twin::dem {
 namespace {
@@ -256,7 +259,11 @@ std::unique_ptr<Simulation> loadOrDepositBed(const SceneConfig& sc, const std::s
   }
   auto dep = makeSimulation(sc, sc.bed.deposition_time_step_factor);
   BedReport rep = depositBed(sc, *dep);
-  dep->saveCheckpoint(path, key);
+  // Written under a unique name, then renamed: two processes depositing the same bed at
+  // once (tests run in parallel) never leave a half-written file for the other to read.
+  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+  dep->saveCheckpoint(tmp, key);
+  std::filesystem::rename(tmp, path);
   auto sim = std::make_unique<Simulation>(sc.materials, sceneConfig(sc, 1.0), sc.makeEffects());
   sim->loadCheckpoint(path, key);
   if (report) *report = rep;

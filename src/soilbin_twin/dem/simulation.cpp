@@ -11,12 +11,13 @@
 #include <numeric>
 #include <sstream>
 
+#include "soilbin_twin/dem/pair_kernel.h"
 #include "soilbin_twin/dem/time_step.h"
 
 namespace soilbin_twin::dem {
 namespace {
 
-constexpr int kGeoSlots = 6;                 // geometry contacts remembered per sphere
+constexpr int kGeoSlots = 12;                // geometry contacts remembered per sphere (a 12-facet cone tip)
 constexpr uint64_t kPlaneKeyBit = 1ull << 62;
 constexpr double kPi = 3.14159265358979323846;
 
@@ -35,6 +36,32 @@ std::string fmtVec(const Eigen::Vector3d& v) {
 struct Acc {
   Eigen::Vector3d f, t;
   double mr;
+};
+
+/// Buffers of one chunk of touching particle pairs (pair_kernel.h): structure of arrays
+/// with row stride `cap`, in[f * cap + c] = input field f of contact c.
+struct PairChunk {
+  int n = 0, cap = 0;
+  std::vector<double> in, out;
+  std::vector<int32_t> ci, cj, ck, cpair;  // i, j, list entry, material-pair index
+  bool uniform = true;
+  int pair = 0;
+  void reserve(int capacity) {
+    cap = (capacity + 3) & ~3;
+    in.assign(static_cast<size_t>(detail::kInFields) * cap, 0.0);
+    out.assign(static_cast<size_t>(detail::kOutFields) * cap, 0.0);
+    ci.assign(cap, 0); cj.assign(cap, 0); ck.assign(cap, 0); cpair.assign(cap, 0);
+  }
+  size_t bytes() const {
+    return (in.capacity() + out.capacity()) * sizeof(double) +
+           (ci.capacity() + cj.capacity() + ck.capacity() + cpair.capacity()) * sizeof(int32_t);
+  }
+};
+
+/// Sums of one neighbour-list row over its own touching entries (pair kernel path).
+struct ChunkRowSum {
+  Eigen::Vector3d f = Eigen::Vector3d::Zero(), t = Eigen::Vector3d::Zero();
+  double mr = 0.0;
 };
 
 struct KeyedHistory {
@@ -65,6 +92,22 @@ struct Flag {
     if (i < index) { index = i; reason = r; value = v; }
   }
 };
+
+// Contact-history copies of hs doubles, without a memmove call for the common 4.
+inline void histCopy(const double* from, double* to, int hs) {
+  if (hs == 4) {
+    to[0] = from[0]; to[1] = from[1]; to[2] = from[2]; to[3] = from[3];
+  } else {
+    for (int q = 0; q < hs; ++q) to[q] = from[q];
+  }
+}
+inline void histZero(double* to, int hs) {
+  if (hs == 4) {
+    to[0] = 0.0; to[1] = 0.0; to[2] = 0.0; to[3] = 0.0;
+  } else {
+    for (int q = 0; q < hs; ++q) to[q] = 0.0;
+  }
+}
 
 template <class T>
 void permuteVec(std::vector<T>& v, const std::vector<int>& new_to_old, size_t stride = 1) {
@@ -174,6 +217,19 @@ struct Simulation::Impl {
   std::vector<int32_t> geo_start, geo_tri;
   std::vector<std::vector<GeoRecord>> records;  // per thread
   std::vector<Flag> flags;                      // per thread
+  // SIMD pair path (pair_kernel.h): per material pair constants, one chunk buffer per
+  // thread, and whether the contact options are the ones the kernel implements
+  std::vector<detail::KernelCoef> kcoef;
+  std::vector<PairChunk> chunks;
+  std::vector<std::vector<ChunkRowSum>> row_sums;  // per thread: a chunk's row sums
+  bool simd_pairs = false;
+  int max_row = -1;  // longest neighbour-list row; -1: recount
+  // geo_near[i]: sphere i was within r + skin of a plane, had mesh candidates or geometry
+  // history at the last rebuild; the others cannot touch geometry before the next rebuild
+  // (they move less than skin / 2), keep fg = tg = mrg = 0 and skip geometryOf().
+  // Empty (or stale size): every sphere is checked.
+  std::vector<uint8_t> geo_near;
+  static constexpr int kChunkTarget = 96;  // list entries (~50 contacts) per kernel call: buffers in L1
 
   int n() const { return static_cast<int>(x.size()); }
 
@@ -292,6 +348,23 @@ struct Simulation::Impl {
       }
       for (int g : geo_mats) check(a, g, rmin[a], ma, "sphere-geometry pair");
     }
+    kcoef.assign(nm * nm, detail::KernelCoef{});
+    e_rstar.clear();
+    for (int q = 0; q < nm * nm; ++q) {
+      const auto& c = coef[q];
+      auto& k = kcoef[q];
+      k.k1_per_radius = c.k1_per_radius;
+      k.k2_over_k1 = c.k2_over_k1;
+      k.d0_factor = 1.0 - 1.0 / c.k2_over_k1;  // as contactForce(): d0 = delta (1 - K1/K2)
+      k.mu_s = c.mu_s;
+      k.stiffness_factor = c.stiffness_factor;
+      k.damping2 = c.damping_factor * 2.0;
+      k.cohesion = c.cohesion;
+      k.mu_r = cfg.model.rolling_model == RollingModel::kConstantTorque ? c.mu_r : 0.0;
+    }
+    simd_pairs = cfg.model.damping_mode == DampingMode::kTangential && cfg.model.rolling_model != RollingModel::kEpsd && hs == 4;
+    chunks.resize(nt);
+    row_sums.resize(nt);
     prepared = true;
   }
 
@@ -352,7 +425,24 @@ struct Simulation::Impl {
   }
 
   void rebuild() {
-    if (list_valid) collectHistory();
+    // Contact history carried to the new list. Between spatial sorts the storage order is
+    // unchanged, so a row-by-row merge of the old and the new list (both sorted by j)
+    // moves it, in parallel; otherwise (sort due, spheres removed) it goes through the
+    // id-keyed table (collectHistory). Both give the same values.
+    const bool sort_due = cfg.spatial_sort_interval > 0 && rebuilds % cfg.spatial_sort_interval == 0;
+    const bool merge = list_valid && pending.empty() && !sort_due && static_cast<int>(nb_start.size()) == n() + 1 &&
+                       touched.size() == nb_j.size() && hist.size() == nb_j.size() * static_cast<size_t>(hs);
+    std::vector<int32_t> old_start, old_j;
+    std::vector<double> old_hist;
+    std::vector<uint8_t> old_touched;
+    if (merge) {
+      old_start.swap(nb_start);
+      old_j.swap(nb_j);
+      old_hist.swap(hist);
+      old_touched.swap(touched);
+    } else if (list_valid) {
+      collectHistory();
+    }
     const int N = n();
     const double skin = cfg.neighbor_skin_m;
     double rmax = 0.0;
@@ -443,6 +533,21 @@ struct Simulation::Impl {
     }
     hist.assign(M * hs, 0.0);
     touched.assign(M, 0);
+    if (merge) {
+#pragma omp parallel for num_threads(nt) schedule(static)
+      for (int i = 0; i < N; ++i) {
+        int a = old_start[i];
+        const int ae = old_start[i + 1];
+        for (int k = nb_start[i]; k < nb_start[i + 1]; ++k) {
+          const int j = nb_j[k];
+          while (a < ae && old_j[a] < j) ++a;
+          if (a < ae && old_j[a] == j && old_touched[a]) {
+            histCopy(&old_hist[static_cast<size_t>(a) * hs], &hist[static_cast<size_t>(k) * hs], hs);
+            touched[k] = 1;
+          }
+        }
+      }
+    }
     if (!pending.empty()) {
 #pragma omp parallel for num_threads(nt) schedule(static)
       for (int64_t k = 0; k < M; ++k) {
@@ -507,6 +612,13 @@ struct Simulation::Impl {
     } else {
       geo_tri.clear();
     }
+    geo_near.assign(N, 0);
+    for (int i = 0; i < N; ++i) {
+      bool near = (geo_start[i + 1] > geo_start[i]) || gkey[static_cast<size_t>(i) * kGeoSlots] != -1;
+      for (size_t p = 0; p < planes.size() && !near; ++p) near = (x[i] - planes[p].p).dot(planes[p].n) < r[i] + skin;
+      geo_near[i] = near ? 1 : 0;
+      if (!near) { fg[i].setZero(); tg[i].setZero(); mrg[i] = 0.0; }
+    }
     x_build = x;
     for (auto& me : meshes) me.world_at_build = me.world;
     max_disp2 = 0.0;
@@ -516,6 +628,8 @@ struct Simulation::Impl {
     ++rebuilds;
     stats.neighbor_rebuilds = rebuilds;
     stats.list_entries = M;
+    max_row = -1;
+    e_rstar.clear();  // entryConstants() at the next pair pass (prepare() may still change kcoef)
   }
 
   bool needRebuild() const {
@@ -537,6 +651,13 @@ struct Simulation::Impl {
     for (auto& a : acc) a.resize(N);
     for (auto& rc : records) rc.clear();
     int64_t geo_count = 0;
+    if (simd_pairs) {  // shared inputs of pairBlockSimd, before the threads start
+      if (max_row < 0) {
+        max_row = 0;
+        for (int i = 0; i < N; ++i) max_row = std::max(max_row, nb_start[i + 1] - nb_start[i]);
+      }
+      if (e_rstar.size() != nb_j.size()) entryConstants();
+    }
 #pragma omp parallel num_threads(nt) reduction(+ : touching, geo_count)
     {
       const int tid = omp_get_thread_num();
@@ -544,9 +665,15 @@ struct Simulation::Impl {
       auto& rec = records[tid];
       GeoScratch scratch;
       Acc* A = acc[tid].data();
-      std::fill(A, A + N, Acc{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0.0});
 #pragma omp single
-      acc_used = omp_get_num_threads();
+      {
+        acc_used = omp_get_num_threads();
+        makePartition(acc_used);
+      }  // (barrier)
+      std::fill(A + acc_lo[tid], A + acc_hi[tid], Acc{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0.0});
+      if (simd_pairs) {
+        pairBlockSimd(part[tid], part[tid + 1], tid, A, fl, rec, scratch, touching, geo_count);
+      } else
 #pragma omp for schedule(static)
       for (int i = 0; i < N; ++i) {
         const Eigen::Vector3d xi = x[i], vi = v[i], wi = w[i];
@@ -616,6 +743,230 @@ struct Simulation::Impl {
     int64_t new_key[kGeoSlots];
     double new_hist[kGeoSlots * 7];
   };
+
+  // Per list entry constants of the pair path, exactly as contactForce() derives them:
+  // r* = r_i r_j / (r_i + r_j), m* = m_i m_j / (m_i + m_j), K1 = (5 min Y) r*,
+  // k_t = stiffness_factor K1, c_t = (damping_factor 2) sqrt(m* k_t). Radii and masses
+  // only change with a rebuild, so they are computed once per rebuild.
+  std::vector<double> e_rstar, e_ct;
+  void entryConstants() {
+    const int64_t M = static_cast<int64_t>(nb_j.size());
+    e_rstar.resize(M);
+    e_ct.resize(M);
+#pragma omp parallel for num_threads(nt) schedule(static)
+    for (int64_t k = 0; k < M; ++k) {
+      const int i = nb_i[k], j = nb_j[k];
+      const double rs = r[i] + r[j];
+      const double r_star = r[i] * r[j] / rs;
+      const double m_star = m[i] * m[j] / (m[i] + m[j]);
+      const detail::KernelCoef& c = kcoef[mat[i] * nm + mat[j]];
+      const double k1 = c.k1_per_radius * r_star;
+      const double kt = c.stiffness_factor * k1;
+      e_rstar[k] = r_star;
+      e_ct[k] = c.damping2 * std::sqrt(m_star * kt);
+    }
+  }
+
+  // Row blocks of the threads and the index range [acc_lo, acc_hi) each thread's
+  // accumulator can receive (its rows and their partners j > i); integrate() adds only
+  // those ranges (the rest is +0, adding it changes nothing). The SIMD path balances the
+  // blocks by a cost estimate per row (3 + list entries), a function of the neighbour list
+  // only (so a run continued from a checkpoint splits as the uninterrupted one), and the
+  // results depend only on the state and the thread count. The scalar path keeps omp for
+  // schedule(static) with full ranges.
+  std::vector<int> part, acc_lo, acc_hi;
+  std::vector<const Acc*> acc_ptr;
+  int64_t part_rebuild = -1;
+  int part_threads = 0;
+  void makePartition(int T) {
+    const int N = n();
+    if (part_rebuild == rebuilds && part_threads == T && static_cast<int>(part.size()) == T + 1 && part[T] == N) return;
+    part_rebuild = rebuilds;
+    part_threads = T;
+    part.assign(T + 1, 0);
+    acc_lo.assign(T, 0);
+    acc_hi.assign(T, N);
+    if (!simd_pairs) {  // not used for rows; the accumulators are full
+      part[T] = N;
+      return;
+    }
+    std::vector<int64_t> cum(N + 1, 0);
+    for (int i = 0; i < N; ++i) cum[i + 1] = cum[i] + 3 + (nb_start[i + 1] - nb_start[i]);
+    for (int t = 1; t < T; ++t) {
+      const int64_t target = cum[N] * t / T;
+      part[t] = static_cast<int>(std::lower_bound(cum.begin(), cum.end(), target) - cum.begin());
+      part[t] = std::max(part[t - 1], std::min(part[t], N));
+    }
+    part[T] = N;
+    for (int t = 0; t < T; ++t) {
+      const int b = part[t], e = part[t + 1];
+      int hi = e;
+      for (int i = b; i < e; ++i)
+        if (nb_start[i + 1] > nb_start[i]) hi = std::max(hi, nb_j[nb_start[i + 1] - 1] + 1);  // rows are sorted
+      acc_lo[t] = effects.empty() ? b : 0;  // effects add into acc[0] anywhere
+      acc_hi[t] = effects.empty() ? hi : N;
+    }
+  }
+
+  // Particle pairs of the rows [b, e) through the SIMD kernel, then their geometry
+  // contacts. Same operations in the same order as the scalar loop in pairForces(): the
+  // kernel evaluates contactForce() per lane (pair_kernel.h), the accumulation below adds
+  // in list order. A chunk holds whole rows (about kChunkTarget list entries); every loop
+  // runs flat over entries or contacts, without a per-row inner loop (its exit is a
+  // mispredicted branch per row).
+  void pairBlockSimd(int b, int e, int tid, Acc* A, Flag& fl, std::vector<GeoRecord>& rec, GeoScratch& scratch,
+                     int64_t& touching, int64_t& geo_count) {
+    PairChunk& ch = chunks[tid];
+    if (ch.cap < kChunkTarget + max_row + 4) ch.reserve(kChunkTarget + max_row + 4);
+    auto& row_f = row_sums[tid];
+    if (static_cast<int>(row_f.size()) < kChunkTarget) row_f.resize(kChunkTarget);
+    detail::PairKernelArgs ka;
+    ka.coef = kcoef.data();
+    ka.dt = dt;
+    ka.cohesion_area_c = cfg.model.cohesion_area == CohesionArea::kEdemOriginal ? 4.0 * kPi : kPi;
+    ka.max_overlap_fraction = cfg.max_overlap_fraction;
+    const bool any_clump = !clumps.empty();
+    const size_t S = ch.cap;
+    double* in = ch.in.data();         // shared with the kernel: not restrict
+    const double* out = ch.out.data();
+    const Eigen::Vector3d* __restrict X = x.data();
+    const Eigen::Vector3d* __restrict V = v.data();
+    const Eigen::Vector3d* __restrict W = w.data();
+    const double* __restrict R = r.data();
+    const double* __restrict ERs = e_rstar.data();
+    const double* __restrict ECt = e_ct.data();
+    const int32_t* __restrict Mat = mat.data();
+    const int32_t* __restrict Body = body.data();
+    const int32_t* __restrict NbS = nb_start.data();
+    const int32_t* __restrict NbI = nb_i.data();
+    const int32_t* __restrict NbJ = nb_j.data();
+    uint8_t* __restrict Tch = touched.data();
+    double* __restrict H = hist.data();
+    int32_t* __restrict Ci = ch.ci.data();
+    int32_t* __restrict Cj = ch.cj.data();
+    int32_t* __restrict Ck = ch.ck.data();
+    int32_t* Cp = ch.cpair.data();  // read by the kernel
+    ChunkRowSum* __restrict RowF = row_f.data();
+    const bool all_near = geo_near.size() != x.size();
+    const bool rolling = cfg.model.rolling_model == RollingModel::kConstantTorque;
+    int row = b;
+    while (row < e) {
+      // rows [row0, row): at most kChunkTarget rows, about kChunkTarget entries
+      const int row0 = row;
+      const int k0 = NbS[row0];
+      while (row < e && row - row0 < kChunkTarget && NbS[row] - k0 < kChunkTarget) ++row;
+      const int k1 = NbS[row];
+      // pass A: separation test, touching pairs compacted without a branch (slot n is
+      // written always and kept only if touching); separated ones lose their history
+      int n = 0;
+      for (int k = k0; k < k1; ++k) {
+        const int i = NbI[k], j = NbJ[k];
+        const Eigen::Vector3d d = X[i] - X[j];
+        const double rs = R[i] + R[j];
+        const double d2 = d.squaredNorm();
+        const bool apart = d2 >= rs * rs;
+        __builtin_prefetch(H + static_cast<size_t>(k) * 4);  // read in pass B, written after the kernel
+        if (apart & (Tch[k] != 0)) {
+          std::fill(H + static_cast<size_t>(k) * 4, H + static_cast<size_t>(k + 1) * 4, 0.0);
+          Tch[k] = 0;
+        }
+        double* col = in + n;
+        col[detail::kDx * S] = d.x(); col[detail::kDy * S] = d.y(); col[detail::kDz * S] = d.z(); col[detail::kD2 * S] = d2;
+        Ci[n] = i; Cj[n] = j; Ck[n] = k;
+        n += apart ? 0 : 1;
+      }
+      // pass B: the rest of each touching pair's input
+      ch.uniform = true;
+      ch.pair = n > 0 ? Mat[Ci[0]] * nm + Mat[Cj[0]] : 0;
+      for (int c = 0; c < n; ++c) {
+        const int i = Ci[c], j = Cj[c];
+        double* col = in + c;
+        col[detail::kRi * S] = R[i]; col[detail::kRj * S] = R[j];
+        col[detail::kRstar * S] = ERs[Ck[c]]; col[detail::kCt * S] = ECt[Ck[c]];
+        col[detail::kVix * S] = V[i].x(); col[detail::kViy * S] = V[i].y(); col[detail::kViz * S] = V[i].z();
+        col[detail::kVjx * S] = V[j].x(); col[detail::kVjy * S] = V[j].y(); col[detail::kVjz * S] = V[j].z();
+        col[detail::kWix * S] = W[i].x(); col[detail::kWiy * S] = W[i].y(); col[detail::kWiz * S] = W[i].z();
+        col[detail::kWjx * S] = W[j].x(); col[detail::kWjy * S] = W[j].y(); col[detail::kWjz * S] = W[j].z();
+        const double* h = H + static_cast<size_t>(Ck[c]) * 4;
+        col[detail::kH0 * S] = h[0]; col[detail::kH1 * S] = h[1]; col[detail::kH2 * S] = h[2]; col[detail::kH3 * S] = h[3];
+        const int p = Mat[i] * nm + Mat[j];
+        Cp[c] = p;
+        ch.uniform = ch.uniform && p == ch.pair;
+      }
+      if (n > 0) {
+        for (int c = n; c < ((n + 3) & ~3); ++c) {  // padding lanes: copies of the last contact
+          for (int f = 0; f < detail::kInFields; ++f) in[f * S + c] = in[f * S + n - 1];
+          Cp[c] = Cp[n - 1];
+        }
+        ka.n = n;
+        ka.cap = ch.cap;
+        ka.in = in;
+        ka.out = ch.out.data();
+        ka.cpair = Cp;
+        ka.uniform = ch.uniform;
+        ka.pair = ch.pair;
+        detail::pairKernel(ka);
+        // accumulate in list order, exactly as the scalar loop: the sums of row i over
+        // its own entries (Fi = 0 + F1 + F2 ...) go to RowF[i - row0]; the partners' sums
+        // A[j] -= F directly. A[i] += Fi for every row at the end (adding +0 to a row
+        // without contacts changes nothing: A never holds -0).
+        std::fill(RowF, RowF + (row - row0), ChunkRowSum{});
+        const double uniform_mu_r = ch.uniform ? kcoef[ch.pair].mu_r : -1.0;
+        double fix = 0.0, fiy = 0.0, fiz = 0.0, tix = 0.0, tiy = 0.0, tiz = 0.0, mi = 0.0;  // Fi, Ti, Mi
+        int prev = -1;
+        for (int c = 0; c < n; ++c) {
+          const int i = Ci[c], j = Cj[c], k = Ck[c];
+          const bool first = i != prev;
+          prev = i;
+          double* h = H + static_cast<size_t>(k) * 4;
+          h[0] = out[detail::kO0 * S + c]; h[1] = out[detail::kO1 * S + c];
+          h[2] = out[detail::kO2 * S + c]; h[3] = out[detail::kO3 * S + c];
+          const double delta = out[detail::kDelta * S + c], fs = out[detail::kFs * S + c];
+          if (out[detail::kOverlapFlag * S + c] != 0.0) fl.set(i, kOverlap, delta);
+          const Eigen::Vector3d F(out[detail::kFx * S + c], out[detail::kFy * S + c], out[detail::kFz * S + c]);
+          const Eigen::Vector3d tI(out[detail::kTix * S + c], out[detail::kTiy * S + c], out[detail::kTiz * S + c]);
+          const Eigen::Vector3d tJ(out[detail::kTjx * S + c], out[detail::kTjy * S + c], out[detail::kTjz * S + c]);
+          double roll_i = 0.0, roll_j = 0.0;
+          const double mu_r = uniform_mu_r >= 0.0 ? uniform_mu_r : kcoef[Cp[c]].mu_r;
+          if (rolling && mu_r > 0.0) {
+            double arm_i = R[i] - 0.5 * delta, arm_j = R[j] - 0.5 * delta;
+            if (any_clump && (Body[i] >= 0 || Body[j] >= 0)) {  // clump elements: arm to the clump's centre of mass
+              const Eigen::Vector3d d(in[detail::kDx * S + c], in[detail::kDy * S + c], in[detail::kDz * S + c]);
+              const double dist = std::sqrt(in[detail::kD2 * S + c]);
+              const Eigen::Vector3d nrm = dist > 0.0 ? Eigen::Vector3d(d / dist) : Eigen::Vector3d::UnitZ();
+              const Eigen::Vector3d point = X[i] + (-(R[i] - 0.5 * delta) * nrm);
+              arm_i = armTo(i, point, arm_i);
+              arm_j = armTo(j, point, arm_j);
+            }
+            roll_i = mu_r * fs * arm_i;
+            roll_j = mu_r * fs * arm_j;
+          }
+          // Fi = 0 + F1 + F2 ... per row, as scalars (selects, no branch, no stack round trip)
+          fix = (first ? 0.0 : fix) + F.x(); fiy = (first ? 0.0 : fiy) + F.y(); fiz = (first ? 0.0 : fiz) + F.z();
+          tix = (first ? 0.0 : tix) + tI.x(); tiy = (first ? 0.0 : tiy) + tI.y(); tiz = (first ? 0.0 : tiz) + tI.z();
+          mi = (first ? 0.0 : mi) + roll_i;
+          ChunkRowSum& rs = RowF[i - row0];
+          rs.f = Eigen::Vector3d(fix, fiy, fiz);
+          rs.t = Eigen::Vector3d(tix, tiy, tiz);
+          rs.mr = mi;
+          Acc& aj_acc = A[j];
+          aj_acc.f -= F;
+          aj_acc.t -= tJ;
+          aj_acc.mr += roll_j;
+          Tch[k] = 1;
+        }
+        touching += n;
+        for (int i = row0; i < row; ++i) {
+          const ChunkRowSum& rs = RowF[i - row0];
+          A[i].f += rs.f;
+          A[i].t += rs.t;
+          A[i].mr += rs.mr;
+        }
+      }
+      for (int i = row0; i < row; ++i)
+        if (all_near || geo_near[i]) geo_count += geometryOf(i, fl, rec, scratch);
+    }
+  }
 
   // Geometry (wall and mesh) contacts of sphere i: forces into fg/tg/mrg, history slots,
   // mesh contact records. Returns the number of geometry contacts.
@@ -696,9 +1047,9 @@ struct Simulation::Impl {
       if (nk >= kGeoSlots) { fl.set(i, kGeoOverflow, nc); break; }
       const Cand& c = cand[a];
       double* h = &new_hist[nk * hs];
-      std::fill(h, h + hs, 0.0);
+      histZero(h, hs);
       for (int s = 0; s < kGeoSlots; ++s)
-        if (old_key[s] == static_cast<int64_t>(c.key)) { std::copy(old_hist + s * hs, old_hist + (s + 1) * hs, h); break; }
+        if (old_key[s] == static_cast<int64_t>(c.key)) { histCopy(old_hist + s * hs, h, hs); break; }
       new_key[nk] = static_cast<int64_t>(c.key);
       ++nk;
       Eigen::Vector3d dvec = xi - c.c;
@@ -744,8 +1095,8 @@ struct Simulation::Impl {
     if (nk == 0 && ok[0] == -1) return count;  // no geometry contact before or now: nothing to write
     for (int s = 0; s < kGeoSlots; ++s) {
       ok[s] = s < nk ? new_key[s] : -1;
-      if (s < nk) std::copy(new_hist + s * hs, new_hist + (s + 1) * hs, oh + s * hs);
-      else std::fill(oh + s * hs, oh + (s + 1) * hs, 0.0);
+      if (s < nk) histCopy(new_hist + s * hs, oh + s * hs, hs);
+      else histZero(oh + s * hs, hs);
     }
     return count;
   }
@@ -812,35 +1163,55 @@ struct Simulation::Impl {
     const Eigen::Vector3d grav = cfg.gravity_m_per_s2;
     const double vmax2 = cfg.max_speed_mps * cfg.max_speed_mps;
     double md2 = 0.0;
+    // raw pointers: no reload of the vectors' data after every store (same arithmetic)
+    const int na = acc_used;
+    acc_ptr.resize(na);
+    for (int a = 0; a < na; ++a) acc_ptr[a] = acc[a].data();
+    const Acc* const* acc_p = acc_ptr.data();
+    const int* lo_a = acc_lo.data();
+    const int* hi_a = acc_hi.data();
+    Eigen::Vector3d* __restrict X = x.data();
+    Eigen::Vector3d* __restrict V = v.data();
+    Eigen::Vector3d* __restrict W = w.data();
+    const Eigen::Vector3d* __restrict XB = x_build.data();
+    const Eigen::Vector3d* __restrict FG = fg.data();
+    const Eigen::Vector3d* __restrict TG = tg.data();
+    const double* __restrict MRG = mrg.data();
+    const double* __restrict IM = inv_m.data();
+    const double* __restrict II = inv_i.data();
+    const int32_t* __restrict Body = body.data();
 #pragma omp parallel num_threads(nt) reduction(max : md2)
     {
       Flag& fl = flags[omp_get_thread_num()];
 #pragma omp for schedule(static)
       for (int i = 0; i < N; ++i) {
-        Eigen::Vector3d F = fg[i], T = tg[i];
-        double Mr = mrg[i];
-        for (int a = 0; a < acc_used; ++a) {  // fixed thread order: deterministic for a given thread count
-          const Acc& q = acc[a][i];
+        Eigen::Vector3d F = FG[i], T = TG[i];
+        double Mr = MRG[i];
+        for (int a = 0; a < na; ++a) {  // fixed thread order: deterministic for a given thread count
+          if (i < lo_a[a] || i >= hi_a[a]) continue;  // +0 there
+          const Acc& q = acc_p[a][i];
           F += q.f;
           T += q.t;
           Mr += q.mr;
         }
-        if (body[i] >= 0) {
+        if (Body[i] >= 0) {
           f[i] = F; t[i] = T; mr[i] = Mr;
           continue;
         }
-        v[i] += (F * inv_m[i] + grav) * h;
-        Eigen::Vector3d wi = w[i] + T * (inv_i[i] * h);
+        Eigen::Vector3d vi = V[i] + (F * IM[i] + grav) * h;
+        Eigen::Vector3d wi = W[i] + T * (II[i] * h);
         if (Mr > 0.0) {
-          const double dw = Mr * inv_i[i] * h, wn = wi.norm();
+          const double dw = Mr * II[i] * h, wn = wi.norm();
           wi = wn <= dw ? Eigen::Vector3d::Zero() : Eigen::Vector3d(wi * (1.0 - dw / wn));
         }
-        w[i] = wi;
-        x[i] += v[i] * h;
-        const double v2 = v[i].squaredNorm();
-        if (!x[i].allFinite() || !std::isfinite(v2) || !wi.allFinite()) fl.set(i, kNonFinite, v2);
+        const Eigen::Vector3d xi = X[i] + vi * h;
+        V[i] = vi;
+        W[i] = wi;
+        X[i] = xi;
+        const double v2 = vi.squaredNorm();
+        if (!xi.allFinite() || !std::isfinite(v2) || !wi.allFinite()) fl.set(i, kNonFinite, v2);
         else if (v2 > vmax2) fl.set(i, kSpeed, std::sqrt(v2));
-        md2 = std::max(md2, (x[i] - x_build[i]).squaredNorm());
+        md2 = std::max(md2, (xi - XB[i]).squaredNorm());
       }
     }
     if (!clumps.empty()) {
@@ -1002,6 +1373,7 @@ int Simulation::addPlane(const Eigen::Vector3d& point, const Eigen::Vector3d& no
   if (material < 0 || material >= I.materials.size()) throw std::invalid_argument("unknown material index " + std::to_string(material));
   if (!(normal.norm() > 0) || !point.allFinite() || !normal.allFinite()) throw std::invalid_argument("plane needs a finite point and a non-zero normal");
   I.planes.push_back({point, normal.normalized(), material});
+  I.geo_near.clear();  // every sphere checks the geometry until the next rebuild
   I.prepared = false;
   return static_cast<int>(I.planes.size()) - 1;
 }
@@ -1182,8 +1554,10 @@ double Simulation::bytesPerSphere() const {
   double s = b(I.x) + b(I.v) + b(I.w) + b(I.x_build) + b(I.fg) + b(I.tg) + b(I.f) + b(I.t) + b(I.r) + b(I.m) +
              b(I.inv_m) + b(I.inv_i) + b(I.mrg) + b(I.mr) + b(I.id) + b(I.mat) + b(I.body) + b(I.idx_of_id) +
              b(I.fresh) + b(I.gkey) + b(I.ghist) + b(I.nb_i) + b(I.nb_j) + b(I.nb_start) +
-             b(I.hist) + b(I.touched) + b(I.geo_start) + b(I.geo_tri);
+             b(I.hist) + b(I.touched) + b(I.geo_start) + b(I.geo_tri) + b(I.geo_near) + b(I.e_rstar) + b(I.e_ct);
   for (const auto& a : I.acc) s += b(a);
+  for (const auto& c : I.chunks) s += static_cast<double>(c.bytes());
+  for (const auto& c : I.row_sums) s += b(c);
   return s / I.n();
 }
 
@@ -1305,6 +1679,10 @@ void Simulation::loadCheckpoint(const std::string& path, uint64_t key) {
   }
   I.force_rebuild = !I.list_valid;
   I.prepared = false;
+  I.max_row = -1;
+  I.geo_near.clear();
+  I.part_rebuild = -1;
+  I.e_rstar.clear();
 }
 
 }  // namespace soilbin_twin::dem

@@ -7,13 +7,25 @@
 ///
 /// Data layout and determinism: particle state is a structure of arrays, spatially sorted
 /// by neighbour cell from time to time; contacts come from a Verlet list (half list with a
-/// skin, rebuilt when a particle or a tool has moved far enough). Each OpenMP thread handles
-/// a fixed (static) block of particles and adds the pair forces of its block into its own
-/// accumulator array; the arrays are then summed in thread order. No atomics are involved,
-/// so results are bitwise identical for the same input and the same thread count (test
-/// BedFixture.SameHashForSameThreadCount). Different thread counts sum in a different order
-/// and agree only to rounding (relative 1e-16 per step, growing chaotically in a granular
-/// bed), like LIGGGHTS with different rank counts.
+/// skin, rebuilt when a particle or a tool has moved far enough; contact history moves to
+/// the new list by a row merge between spatial sorts, through an id-keyed table at a sort).
+/// Each OpenMP thread handles a fixed block of particles (balanced by list entries, a
+/// function of the list only) and adds the pair forces of its block into its own
+/// accumulator array, which covers only the indices its rows can reach; the arrays are
+/// then summed in thread order. No atomics are involved, so results are bitwise identical
+/// for the same input and the same thread count (test BedFixture.SameHashForSameThreadCount).
+/// Different thread counts sum in a different order and agree only to rounding (relative
+/// 1e-16 per step, growing chaotically in a granular bed), like LIGGGHTS with different
+/// rank counts.
+///
+/// Hot loop (the base model with tangential damping and constant-torque or no rolling):
+/// touching pairs are compacted into chunks of structure-of-arrays buffers and evaluated
+/// four at a time by a SIMD copy of contactForce() (pair_kernel.h; AVX2 when the CPU has
+/// it), then added in list order. It performs the scalar law's IEEE operations in the same
+/// order (no FMA), so results equal the scalar path bit for bit (test dem_pair_kernel_test;
+/// the pinned golden hash). Spheres farther than r + skin from every plane and mesh at the
+/// last rebuild skip the geometry pass. Other options (normal dashpot, EPSD rolling) use
+/// the scalar loop.
 ///
 /// Integration: semi-implicit (symplectic) Euler, v += F/m dt then x += v dt, with forces
 /// evaluated from the state at the start of the step. Clumps: Euler's equations in the
@@ -182,7 +194,7 @@ class Simulation {
   /// Replaces the state by a checkpoint; throws std::runtime_error if the file is missing,
   /// of another version, or tagged with another key. The engine must be empty.
   void loadCheckpoint(const std::string& path, uint64_t config_key);
-  static constexpr uint32_t kCheckpointVersion = 1;
+  static constexpr uint32_t kCheckpointVersion = 2;  // 2: 12 geometry slots per sphere
 
  private:
   struct Impl;

@@ -22,7 +22,7 @@ TwinConfig TwinConfig::loadFile(const std::string& path) {
   };
   c.scene_file = resolve("scene_file", n.text("scene_file"));
   c.bed_cache_dir = n.text("bed_cache_dir", c.bed_cache_dir);
-  c.tool = n.choice("tool", {"hp", "sweep"});
+  c.tool = n.choice("tool", {"hp", "sweep", "vp"});
   auto meshes = [&](const std::string& key, bool required) {
     std::vector<std::string> out;
     if (!required && !n.has(key)) return out;  // absent: nothing for finish() to report
@@ -40,6 +40,11 @@ TwinConfig TwinConfig::loadFile(const std::string& path) {
   c.tool_depth_override_m = n.number("tool_depth_override_m", c.tool_depth_override_m, Range::closed(-1.0, 2.0));
   c.output_period_s = n.number("output_period_s", c.output_period_s, Range::closed(1e-4, 1.0));
   c.place_sensor = n.boolean("place_sensor", c.place_sensor);
+  c.vp_push_speed_mps = n.number("vp_push_speed_mps", c.vp_push_speed_mps, Range::closed(1e-3, 1.0));
+  c.vp_max_depth_m = n.number("vp_max_depth_m", c.vp_max_depth_m, Range::closed(-1.0, 2.0));
+  c.vp_wall_margin_m = n.number("vp_wall_margin_m", c.vp_wall_margin_m, Range::closed(0.0, 1.0));
+  c.vp_cone_area_m2 = n.number("vp_cone_area_m2", c.vp_cone_area_m2, Range::closed(1e-6, 0.1));
+  c.vp_record_cone_area_m2 = n.number("vp_record_cone_area_m2", c.vp_record_cone_area_m2, Range::closed(1e-6, 0.1));
   root.finish();
   return c;
 }

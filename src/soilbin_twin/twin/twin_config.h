@@ -18,7 +18,7 @@ struct TwinConfig {
   std::string source;           ///< the file it came from
   std::string scene_file;       ///< DEM scene (config/dem/*.yaml), absolute after loading
   std::string bed_cache_dir = "/tmp/soilbin_twin_beds";  ///< settled beds, keyed by config
-  std::string tool = "hp";      ///< hp (cone + body, with the buried sensor) or sweep
+  std::string tool = "hp";      ///< hp (cone + body, with the buried sensor), sweep or vp
   std::vector<std::string> measured_meshes;  ///< STL files whose force is the tool's signal
   std::vector<std::string> other_meshes;     ///< STL files of the same tool (e.g. HP body)
   double box_start_bin_x_m = 1.2;   ///< bin x of the box's x = 0 [m]
@@ -27,6 +27,25 @@ struct TwinConfig {
   double tool_depth_override_m = -1.0;  ///< >= 0: use instead of the pass's depth [m]
   double output_period_s = 0.01;    ///< run-record row period [s] (100 Hz like the gauges)
   bool place_sensor = true;         ///< trench-and-place the displacement sensor
+  // Vertical penetrometer (tool: vp). Each VP point of the measured pass whose bin x lies
+  // inside the box (at least `vp_wall_margin_m` from its ends) is pushed at the box's y
+  // centre, from just above the surface to the point's measured maximum depth.
+  /// Push speed of the twin [m/s]; the paper pushes at 0.02 m/s. A faster push is allowed
+  /// only with the quasi-static check of bench/twin/vp_push_speed.sh (README "VP push speed").
+  double vp_push_speed_mps = 0.02;
+  double vp_max_depth_m = -1.0;       ///< >= 0: push at most this deep [m]
+  double vp_wall_margin_m = 0.05;     ///< cone axis at least this far from the x walls [m]
+  double vp_cone_area_m2 = 3.85e-3;   ///< projected area of the simulated cone (paper 38.5 cm²)
+  /// The run record's VP force is for a cone of this area (the measuring gauge's, config/daq.yaml
+  /// vp.projected_area_m2): force_n = CPR_twin · area, so the record plays as a measurement.
+  double vp_record_cone_area_m2 = 1.0e-4;
+
+  /// measured_meshes then other_meshes: the order of the tool's meshes in the simulation.
+  std::vector<std::string> toolMeshFiles() const {
+    std::vector<std::string> files = measured_meshes;
+    files.insert(files.end(), other_meshes.begin(), other_meshes.end());
+    return files;
+  }
 
   /// Reads `twin:`; relative paths are taken from the file's folder. Throws
   /// core::ConfigError naming file, key, value and allowed range.

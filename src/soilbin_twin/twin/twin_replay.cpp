@@ -4,9 +4,14 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
 
+#include "soilbin_twin/core/yaml_config.h"
+#include "soilbin_twin/dem/effects/registry.h"
 #include "soilbin_twin/dem/motion_profile.h"
 #include "soilbin_twin/dem/triangle_mesh.h"
 
@@ -21,13 +26,139 @@ double wallNow() {
 bool toolInPass(const std::string& scenario_tool, const std::string& pass_tool) {
   if (scenario_tool == "hp") return pass_tool == "hp" || pass_tool == "hp_sweep";
   if (scenario_tool == "sweep") return pass_tool == "sweep" || pass_tool == "hp_sweep";
-  return false;
+  return scenario_tool == "vp" && pass_tool == "vp";
+}
+
+/// The settled bed of the scene's base model, then (when any effect is on) the same bed in
+/// an engine with the effects: the checkpoint of the base model loaded into it.
+std::unique_ptr<dem::Simulation> loadBed(const dem::SceneConfig& scene, const std::string& cache_dir,
+                                         dem::BedReport* report) {
+  dem::SceneConfig base = scene;
+  base.effects.clear();
+  auto sim = dem::loadOrDepositBed(base, cache_dir, report);
+  if (scene.effects.empty()) return sim;
+  const dem::SimulationConfig engine = sim->config();
+  sim.reset();
+  auto with = std::make_unique<dem::Simulation>(scene.materials, engine, scene.makeEffects());
+  with->loadCheckpoint(dem::bedCachePath(base, cache_dir), dem::bedConfigKey(base));
+  return with;
+}
+
+/// The bed with the sensor trenched and placed by the scene's base model, cached next to the
+/// bed (`trench_<key>.ckpt` + `.yaml` with the report), keyed by the bed's configuration and
+/// the sensor section; then loaded into an engine with the scene's effects. The effects act
+/// from here on: the replay's first centimetres (the ramp window) let the bed adjust.
+struct TrenchedBed {
+  std::unique_ptr<dem::Simulation> sim;
+  dem::BedReport after;
+  int clump = -1;
+};
+
+/// Removes the particles inside the (radius-inflated) bounding box of `mesh` placed at
+/// `position`; returns the box's width in y [m].
+double clearFootprint(dem::Simulation& sim, const dem::TriangleMesh& mesh, const Eigen::Vector3d& position) {
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e9), hi = -lo;
+  for (const auto& v : mesh.vertices()) {
+    lo = lo.cwiseMin(v + position);
+    hi = hi.cwiseMax(v + position);
+  }
+  sim.removeSpheres([&](const Eigen::Vector3d& p, double r) {
+    return (p.array() > lo.array() - r).all() && (p.array() < hi.array() + r).all();
+  });
+  return hi.y() - lo.y();
+}
+
+uint64_t fnv1a(const std::string& text) {
+  uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : text) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+TrenchedBed loadTrenchedBed(const dem::SceneConfig& scene, const std::string& cache_dir) {
+  dem::SceneConfig base = scene;
+  base.effects.clear();
+  std::ostringstream text;
+  text.precision(17);
+  const auto& s = base.sensor;
+  text << dem::bedConfigText(base) << "\nsensor " << s.material << " " << s.mass_kg << " " << s.center_xy_m.transpose() << " "
+       << s.depth_m << " " << s.trench_length_m;
+  for (const auto& e : s.spheres) text << " " << e.offset_m.transpose() << " " << e.radius_m;
+  const uint64_t key = fnv1a(text.str());
+  char name[64];
+  std::snprintf(name, sizeof(name), "/trench_%016llx", static_cast<unsigned long long>(key));
+  const std::string ckpt = cache_dir + name + ".ckpt", meta = cache_dir + name + ".yaml";
+  TrenchedBed out;
+  if (!std::filesystem::exists(ckpt) || !std::filesystem::exists(meta)) {
+    auto sim = dem::loadOrDepositBed(base, cache_dir);
+    const auto trench = dem::trenchAndPlace(base, *sim);
+    const std::string tmp = ckpt + ".tmp";
+    sim->saveCheckpoint(tmp, key);
+    std::ofstream m(meta + ".tmp");
+    m.precision(17);
+    const auto& a = trench.after;
+    m << "clump: " << trench.clump << "\nspheres: " << a.spheres << "\nbodies: " << a.bodies
+      << "\nsurface_height_m: " << a.surface_height_m << "\nbulk_density_kg_per_m3: " << a.bulk_density_kg_per_m3
+      << "\ncore_bulk_density_kg_per_m3: " << a.core_bulk_density_kg_per_m3
+      << "\ncoordination_number: " << a.coordination_number << "\nsettled: " << (a.settled ? "true" : "false") << "\n";
+    if (!m) throw std::runtime_error("cannot write the trenched-bed report " + meta + ".tmp");
+    m.close();
+    std::filesystem::rename(tmp, ckpt);
+    std::filesystem::rename(meta + ".tmp", meta);
+  }
+  auto m = core::ConfigNode::loadFile(meta);
+  out.clump = static_cast<int>(m.integer("clump", core::Range::closed(0, 1e9)));
+  out.after.spheres = static_cast<int>(m.integer("spheres", core::Range::closed(0, 1e9)));
+  out.after.bodies = static_cast<int>(m.integer("bodies", core::Range::closed(0, 1e9)));
+  out.after.surface_height_m = m.number("surface_height_m", core::Range::closed(0, 100));
+  out.after.bulk_density_kg_per_m3 = m.number("bulk_density_kg_per_m3", core::Range::closed(0, 1e5));
+  out.after.core_bulk_density_kg_per_m3 = m.number("core_bulk_density_kg_per_m3", core::Range::closed(0, 1e5));
+  out.after.coordination_number = m.number("coordination_number", core::Range::closed(0, 100));
+  out.after.settled = m.boolean("settled");
+  out.after.from_cache = true;
+  m.finish();
+  dem::SimulationConfig engine = base.simulation;
+  {
+    // the engine settings of a loaded bed (deposition may change the step): from the bed
+    auto bed = dem::loadOrDepositBed(base, cache_dir);
+    engine = bed->config();
+  }
+  out.sim = std::make_unique<dem::Simulation>(scene.materials, engine, scene.makeEffects());
+  out.sim->loadCheckpoint(ckpt, key);
+  return out;
 }
 
 }  // namespace
 
-TwinReplay::TwinReplay(TwinConfig config, core::PassRecord measured, dem::SceneConfig scene)
-    : config_(std::move(config)), measured_(std::move(measured)), scene_(std::move(scene)) {
+dem::EffectSpec makeEffectSpec(const std::string& type, const std::map<std::string, double>& params) {
+  const auto effect = dem::makeContactEffect(type);  // throws for an unknown type
+  dem::EffectSpec spec;
+  spec.type = type;
+  std::string known;
+  for (const auto& p : effect->parameters()) {
+    spec.values[p.name] = p.default_value;
+    known += (known.empty() ? "" : ", ") + p.name;
+  }
+  for (const auto& [key, value] : params) {
+    const auto parameters = effect->parameters();
+    const auto it = std::find_if(parameters.begin(), parameters.end(), [&](const dem::EffectParameter& p) { return p.name == key; });
+    if (it == parameters.end())
+      throw std::invalid_argument("effect " + type + ": unknown parameter '" + key + "' (parameters: " + known + ")");
+    if (!std::isfinite(value) || !it->range.contains(value))
+      throw std::invalid_argument("effect " + type + ": " + key + " = " + core::formatNumber(value) + " is outside " +
+                                  it->range.describe());
+    spec.values[key] = value;
+  }
+  return spec;
+}
+
+TwinReplay::TwinReplay(TwinConfig config, core::PassRecord measured, dem::SceneConfig scene, TwinModel model)
+    : config_(std::move(config)), model_(std::move(model)), measured_(std::move(measured)), scene_(std::move(scene)) {
+  if (model_.bed_seed) scene_.bed.seed = *model_.bed_seed;
+  if (model_.threads) scene_.simulation.threads = *model_.threads;
+  scene_.effects.insert(scene_.effects.end(), model_.effects.begin(), model_.effects.end());
   const auto [start, end] = measured_.passBounds();
   if (!toolInPass(config_.tool, start.tool))
     throw std::runtime_error(measured_.source + ": pass " + std::to_string(start.pass_id) + " used tool '" +
@@ -36,6 +167,27 @@ TwinReplay::TwinReplay(TwinConfig config, core::PassRecord measured, dem::SceneC
     throw std::runtime_error(measured_.source + ": too few /cart/state samples (" +
                              std::to_string(measured_.cart.size()) + ") to replay the cart motion");
   tool_depth_m_ = config_.tool_depth_override_m >= 0 ? config_.tool_depth_override_m : start.depth_m;
+  // Does the tool fit the bed? (again after deposition, against the settled surface)
+  const double fill = scene_.bed.fill_height_m;
+  for (const auto& f : config_.measured_meshes) {
+    const dem::TriangleMesh mesh = dem::TriangleMesh::readStl(f);
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e9), hi = -lo;
+    for (const auto& v : mesh.vertices()) {
+      lo = lo.cwiseMin(v);
+      hi = hi.cwiseMax(v);
+    }
+    if (hi.y() - lo.y() > scene_.bed.box_m.y())
+      throw std::runtime_error(f + " is " + core::formatNumber(hi.y() - lo.y()) + " m wide: it does not fit the " +
+                               core::formatNumber(scene_.bed.box_m.y()) + " m wide bed of " + config_.scene_file);
+  }
+  if (config_.tool != "vp" && scene_.bed.particle_count == 0 && tool_depth_m_ >= fill - 0.02)
+    throw std::runtime_error("tool depth " + core::formatNumber(tool_depth_m_) + " m does not fit the bed of " +
+                             config_.scene_file + " (filled to " + core::formatNumber(fill) +
+                             " m; at least 0.02 m of soil must stay below the tool)");
+  if (config_.tool == "vp") {
+    findVpPoints();
+    return;
+  }
   // Pass times at which the tool tip enters and leaves the usable part of the box.
   const double x_in = config_.box_start_bin_x_m + config_.tool_start_box_x_m;
   const double x_out = config_.box_start_bin_x_m + scene_.bed.box_m.x() - config_.tool_end_margin_m;
@@ -72,15 +224,21 @@ void TwinReplay::prepare() {
   std::error_code ec;
   std::filesystem::create_directories(config_.bed_cache_dir, ec);
   if (ec) throw std::runtime_error("bed cache folder '" + config_.bed_cache_dir + "' cannot be made: " + ec.message());
-  sim_ = dem::loadOrDepositBed(scene_, config_.bed_cache_dir, &bed_);
   if (config_.tool == "hp" && config_.place_sensor) {
     if (!scene_.sensor.enabled)
       throw std::runtime_error(config_.scene_file + ": the HP scenario places the sensor, but the scene has no sensor section");
-    const auto trench = dem::trenchAndPlace(scene_, *sim_);
-    sensor_clump_ = trench.clump;
-    bed_ = trench.after;
+    auto trenched = loadTrenchedBed(scene_, config_.bed_cache_dir);
+    sim_ = std::move(trenched.sim);
+    sensor_clump_ = trenched.clump;
+    bed_ = trenched.after;
+  } else {
+    sim_ = loadBed(scene_, config_.bed_cache_dir, &bed_);
   }
   const double surface = bed_.surface_height_m;
+  if (config_.tool == "vp") {
+    prepareVpMotion(surface);
+    return;
+  }
   if (tool_depth_m_ >= surface - 0.02)
     throw std::runtime_error("tool depth " + std::to_string(tool_depth_m_) + " m does not fit the bed of " +
                              config_.scene_file + " (surface at " + std::to_string(surface) +
@@ -89,22 +247,13 @@ void TwinReplay::prepare() {
   tool_start_box_ = Eigen::Vector3d(config_.tool_start_box_x_m, scene_.bed.box_m.y() / 2, surface - tool_depth_m_);
   const int material = scene_.materials.index(scene_.bed.wall_material);
   // Place the meshes, clearing the particles inside their (inflated) bounding boxes.
-  std::vector<std::string> files = config_.measured_meshes;
-  files.insert(files.end(), config_.other_meshes.begin(), config_.other_meshes.end());
   measured_mesh_count_ = static_cast<int>(config_.measured_meshes.size());
-  for (const auto& f : files) {
+  for (const auto& f : config_.toolMeshFiles()) {
     dem::TriangleMesh mesh = dem::TriangleMesh::readStl(f);
-    Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e9), hi = -lo;
-    for (const auto& v : mesh.vertices()) {
-      lo = lo.cwiseMin(v + tool_start_box_);
-      hi = hi.cwiseMax(v + tool_start_box_);
-    }
-    if (hi.y() - lo.y() > scene_.bed.box_m.y())
-      throw std::runtime_error(f + " is " + std::to_string(hi.y() - lo.y()) + " m wide: it does not fit the " +
+    const double width = clearFootprint(*sim_, mesh, tool_start_box_);
+    if (width > scene_.bed.box_m.y())
+      throw std::runtime_error(f + " is " + std::to_string(width) + " m wide: it does not fit the " +
                                std::to_string(scene_.bed.box_m.y()) + " m wide bed of " + config_.scene_file);
-    sim_->removeSpheres([&](const Eigen::Vector3d& p, double r) {
-      return (p.array() > lo.array() - r).all() && (p.array() < hi.array() + r).all();
-    });
     dem::BodyKinematics k;
     k.position = tool_start_box_;
     tool_meshes_.push_back(sim_->addMesh(mesh, material, k));
@@ -126,6 +275,7 @@ void TwinReplay::prepare() {
 
 bool TwinReplay::advance() {
   if (!sim_) throw std::logic_error("TwinReplay::advance() before prepare()");
+  if (config_.tool == "vp") return advanceVp();
   const double pass_t = t_enter_ + (sim_->time() - sim_t0_);
   if (pass_t >= t_leave_) return false;
   const int64_t n = std::max<int64_t>(1, std::llround(config_.output_period_s / sim_->timeStep()));
@@ -144,7 +294,7 @@ bool TwinReplay::advance() {
 
 TwinProgress TwinReplay::progress() const {
   TwinProgress p;
-  p.total_s = t_leave_ - t_enter_;
+  p.total_s = config_.tool == "vp" ? sim_t_end_ - sim_t0_ : t_leave_ - t_enter_;
   p.simulated_s = sim_ ? std::min(p.total_s, sim_->time() - sim_t0_) : 0.0;
   p.fraction = p.total_s > 0 ? std::min(1.0, p.simulated_s / p.total_s) : 0.0;
   const double wall = wallNow() - wall_start_s_;
@@ -165,6 +315,24 @@ core::TruthRun TwinReplay::record() const {
   run.metadata["spheres"] = bed_.spheres;
   run.metadata["time_step_s"] = sim_ ? sim_->timeStep() : 0.0;
   run.metadata["box_start_bin_x_m"] = config_.box_start_bin_x_m;
+  if (config_.tool == "vp") {
+    // VP force for the measuring cone: the same CPR on vp_record_cone_area_m2.
+    run.metadata["vp_push_speed_mps"] = config_.vp_push_speed_mps;
+    run.metadata["vp_record_cone_area_m2"] = config_.vp_record_cone_area_m2;
+    const double scale = config_.vp_record_cone_area_m2 / config_.vp_cone_area_m2;
+    for (const auto& v : vp_) {
+      core::TruthRun::VpPoint pt;
+      pt.x_m = v.bin_x_m;
+      pt.y_m = 0.0;
+      for (size_t k = 0; k < v.depth_m.size(); ++k) {
+        if (!pt.depth_m.empty() && v.depth_m[k] <= pt.depth_m.back()) continue;
+        pt.depth_m.push_back(v.depth_m[k]);
+        pt.force_n.push_back(std::max(0.0, v.force_n[k]) * scale);
+      }
+      if (pt.depth_m.size() >= 2) run.addVpPoint(std::move(pt));
+    }
+    return run;
+  }
   std::vector<double> x, f;
   std::vector<Eigen::Vector3d> sensor_p;
   std::vector<Eigen::Quaterniond> sensor_q;
@@ -187,9 +355,105 @@ core::TruthRun TwinReplay::record() const {
   return run;
 }
 
+void TwinReplay::findVpPoints() {
+  // Each VP point: the cart position while vp_point = k, and the deepest push measured there.
+  std::map<int, VpPush> points;
+  std::map<int, int> samples;
+  for (const auto& c : measured_.cart) {
+    if (c.vp_point < 0) continue;
+    auto& v = points[c.vp_point];
+    v.bin_x_m += c.position_m;
+    ++samples[c.vp_point];
+    v.max_depth_m = std::max(v.max_depth_m, c.vp_depth_m);
+  }
+  if (points.empty())
+    throw std::runtime_error(measured_.source + ": no vertical-penetrometer points (no /cart/state sample with vp_point >= 0)");
+  const double lo = config_.box_start_bin_x_m + config_.vp_wall_margin_m;
+  const double hi = config_.box_start_bin_x_m + scene_.bed.box_m.x() - config_.vp_wall_margin_m;
+  std::string outside;
+  for (auto& [k, v] : points) {
+    v.bin_x_m /= samples[k];
+    if (config_.vp_max_depth_m >= 0) v.max_depth_m = std::min(v.max_depth_m, config_.vp_max_depth_m);
+    if (v.bin_x_m >= lo && v.bin_x_m <= hi && v.max_depth_m > 0.01) {
+      v.box_x_m = v.bin_x_m - config_.box_start_bin_x_m;
+      vp_.push_back(v);
+    } else {
+      outside += (outside.empty() ? "" : ", ") + core::formatNumber(v.bin_x_m);
+    }
+  }
+  if (vp_.empty())
+    throw std::runtime_error(measured_.source + ": none of the VP points (bin x " + outside + " m) lies inside the DEM box of " +
+                             config_.source + " (bin x " + core::formatNumber(lo) + " .. " + core::formatNumber(hi) + " m)");
+}
+
+void TwinReplay::prepareVpMotion(double surface) {
+  // The cone tip starts 5 mm above the surface, goes down at the push speed to the point's
+  // depth (leaving 0.02 m of soil above the floor), comes back up at 4x the speed, and
+  // moves above the surface to the next point.
+  constexpr double kAbove = 0.005;
+  const double v = config_.vp_push_speed_mps;
+  box_to_bin_ = Eigen::Vector3d(config_.box_start_bin_x_m, -scene_.bed.box_m.y() / 2, -surface);
+  const double y = scene_.bed.box_m.y() / 2;
+  sim_t0_ = sim_->time();
+  double t = sim_t0_;
+  std::vector<dem::MotionProfile::Waypoint> w;
+  for (auto& p : vp_) {
+    p.max_depth_m = std::min(p.max_depth_m, surface - 0.02);
+    if (p.max_depth_m <= 0.01)
+      throw std::runtime_error("VP depth does not fit the bed of " + config_.scene_file + " (surface " +
+                               core::formatNumber(surface) + " m above the floor)");
+    const Eigen::Vector3d top(p.box_x_m, y, surface + kAbove);
+    if (!w.empty()) t += 0.05;  // transit above the surface
+    p.t_top_s = t;
+    w.push_back({t, top});
+    t += (p.max_depth_m + kAbove) / v;
+    p.t_bottom_s = t;
+    w.push_back({t, top - Eigen::Vector3d(0, 0, p.max_depth_m + kAbove)});
+    p.t_out_s = t + (p.max_depth_m + kAbove) / (4 * v);
+    if (&p != &vp_.back()) {  // the last push ends at its bottom: nothing is measured on the way up
+      t = p.t_out_s;
+      w.push_back({t, top});
+    }
+  }
+  sim_t_end_ = t;
+  const dem::MotionProfile profile(w);
+  const int material = scene_.materials.index(scene_.bed.wall_material);
+  measured_mesh_count_ = static_cast<int>(config_.measured_meshes.size());
+  for (const auto& f : config_.toolMeshFiles()) {
+    dem::TriangleMesh mesh = dem::TriangleMesh::readStl(f);
+    dem::BodyKinematics k = profile.at(sim_t0_);
+    // Particles standing above the mean surface where the cone starts would be caught
+    // inside it: clear its start pose's footprint, as for the HP.
+    clearFootprint(*sim_, mesh, k.position);
+    const int m = sim_->addMesh(mesh, material, k);
+    sim_->setMeshMotion(m, [profile](double time) { return profile.at(time); });
+    tool_meshes_.push_back(m);
+  }
+  wall_start_s_ = wallNow();
+}
+
+bool TwinReplay::advanceVp() {
+  if (sim_->time() >= sim_t_end_) return false;
+  const int64_t n = std::max<int64_t>(1, std::llround(config_.output_period_s / sim_->timeStep()));
+  sim_->step(n);
+  const double t = sim_->time();
+  for (auto& p : vp_) {
+    if (t < p.t_top_s || t > p.t_bottom_s) continue;
+    const double depth = (t - p.t_top_s) * config_.vp_push_speed_mps - 0.005;
+    if (depth <= 0) break;
+    double force = 0.0;
+    for (int k = 0; k < measured_mesh_count_; ++k) force += sim_->meshForce(tool_meshes_[k]).z();  // soil pushes up
+    p.depth_m.push_back(depth);
+    p.force_n.push_back(force);
+    break;
+  }
+  return true;
+}
+
 core::TruthRun replayPass(const TwinConfig& config, const core::PassRecord& measured,
-                          const std::function<void(const TwinProgress&)>& progress, double progress_period_s) {
-  TwinReplay r(config, measured, dem::loadSceneConfig(config.scene_file));
+                          const std::function<void(const TwinProgress&)>& progress, double progress_period_s,
+                          const TwinModel& model) {
+  TwinReplay r(config, measured, dem::loadSceneConfig(config.scene_file), model);
   r.prepare();
   double next = wallNow() + progress_period_s;
   while (r.advance()) {

@@ -4,7 +4,9 @@
 #include <Eigen/Geometry>
 
 #include <functional>
+#include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -27,6 +29,22 @@ struct TwinProgress {
   double cart_bin_x_m = 0.0;       ///< measured cart position being replayed [m]
 };
 
+/// What a model version changes in a scenario's scene: extra contact effects (switched on
+/// after the bed is deposited, so every model version replays on the same bed: common
+/// random numbers) and, optionally, another bed seed (a replicate bed). The bed itself is
+/// always deposited by the base model of the scene (its `dem.effects` excluded); the
+/// scene's own effects and these are all active from the trench-and-place step on.
+struct TwinModel {
+  std::vector<dem::EffectSpec> effects;
+  std::optional<uint64_t> bed_seed;
+  std::optional<int> threads;  ///< OpenMP threads of the replay (default: the scene's)
+};
+
+/// An EffectSpec for a registered effect: its defaults, then `params` (unit-suffixed keys),
+/// each checked against the effect's parameters(). Throws std::invalid_argument naming the
+/// effect, key, value and allowed range.
+dem::EffectSpec makeEffectSpec(const std::string& type, const std::map<std::string, double>& params);
+
 /// Replays a measured pass in DEM: the tool follows the measured cart position profile
 /// (not a nominal speed) through the settled bed of the scenario's scene; the result is a
 /// run record in the truth-run format (core::TruthRun), so that a twin run can itself be
@@ -38,7 +56,8 @@ class TwinReplay {
   /// Checks that the pass has what the scenario needs (START/END events, cart samples,
   /// the scenario's tool) and that it crosses the box; throws std::runtime_error naming
   /// what is missing.
-  TwinReplay(TwinConfig config, core::PassRecord measured, dem::SceneConfig scene);
+  /// A vp scenario needs VP points (cart samples with vp_point >= 0) inside the box.
+  TwinReplay(TwinConfig config, core::PassRecord measured, dem::SceneConfig scene, TwinModel model = {});
 
   /// Deposits or loads the cached bed, places the sensor, the tool meshes (clearing the
   /// particles they overlap) and their prescribed motion. Throws when the tool does not
@@ -61,8 +80,21 @@ class TwinReplay {
 
  private:
   double cartXAt(double pass_time_s) const;
+  void findVpPoints();
+  void prepareVpMotion(double surface_m);
+  bool advanceVp();
+
+  /// One VP push of the twin: where, how deep, when (simulation time), what it measured.
+  struct VpPush {
+    double bin_x_m = 0.0, box_x_m = 0.0, max_depth_m = 0.0;
+    double t_top_s = 0.0, t_bottom_s = 0.0, t_out_s = 0.0;  // push start, bottom, retracted
+    std::vector<double> depth_m, force_n;                   // force on the simulated cone [N]
+  };
 
   TwinConfig config_;
+  TwinModel model_;
+  std::vector<VpPush> vp_;
+  double sim_t_end_ = 0.0;  // vp: simulation time at which the last push is retracted
   core::PassRecord measured_;
   dem::SceneConfig scene_;
   std::unique_ptr<dem::Simulation> sim_;
@@ -89,6 +121,6 @@ class TwinReplay {
 /// (may be empty) every `progress_period_s` of wall time.
 core::TruthRun replayPass(const TwinConfig& config, const core::PassRecord& measured,
                           const std::function<void(const TwinProgress&)>& progress = {},
-                          double progress_period_s = 5.0);
+                          double progress_period_s = 5.0, const TwinModel& model = {});
 
 }  // namespace soilbin_twin::twin

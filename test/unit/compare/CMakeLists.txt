@@ -6,3 +6,4 @@ soilbin_add_unit_test(compare_attribution_test SOURCES compare_attribution_test.
 soilbin_add_unit_test(compare_ledger_test SOURCES compare_ledger_test.cpp LIBS soilbin_compare)
 soilbin_add_unit_test(compare_calibrator_test SOURCES compare_calibrator_test.cpp LIBS soilbin_compare)
 soilbin_add_unit_test(compare_pipeline_test SOURCES compare_pipeline_test.cpp LIBS soilbin_compare)
+soilbin_add_unit_test(compare_loop_test SOURCES compare_loop_test.cpp LIBS soilbin_compare)

@@ -289,6 +289,21 @@ TEST(Attribution, WeakFingerprintIsNotDetectable) {
   EXPECT_FALSE(byName(res, "tiny").significant);
 }
 
+TEST(Attribution, DetectabilityDoesNotDependOnTheParameterUnit) {
+  // The same effect probed in a unit 100 times smaller: step x100, fingerprint per unit /100.
+  auto cat = catalog();
+  Fingerprint f = makeFp("rate_damping");
+  f.effect = "rate_damping_in_other_units";
+  f.step *= 100.0;
+  f.s /= 100.0;
+  cat.push_back(f);
+  const auto res = attributeResidual(observed({{"rate_damping", 0.5}}, 19), cat,
+                                     NoiseFloor::uniform(34, kSigma), kCfg.attribution);
+  EXPECT_TRUE(byName(res, "rate_damping").detectable);
+  EXPECT_TRUE(byName(res, "rate_damping_in_other_units").detectable);
+  EXPECT_NEAR(byName(res, "rate_damping").score, byName(res, "rate_damping_in_other_units").score, 1e-9);
+}
+
 TEST(Attribution, InvalidComponentsAreLeftOutAndBadInputThrows) {
   ResidualVector r = observed({{"depth_compaction", 0.5}}, 20);
   r.valid[static_cast<std::size_t>(at("vp_cpr/band_03"))] = false;

@@ -116,7 +116,9 @@ TEST(ResolvedResiduals, TrajectoryPhasesFromTheMeasuredPath) {
   for (int i = 0; i <= 600; ++i) grid_path.push_back(measuredSensor(i * 0.005));
   const double L = pathLength(grid_path);
   for (const auto* ph : {"approach", "push", "side", "fall_back"}) {
-    EXPECT_NEAR(value(r, std::string("trajectory/") + ph + "/x"), 0.01 / L, 1e-9) << ph;
+    // the constant 1 cm is where the sensor was placed, not how it moved: displacements
+    // from each path's start are compared
+    EXPECT_NEAR(value(r, std::string("trajectory/") + ph + "/x"), 0.0, 1e-12) << ph;
     EXPECT_NEAR(value(r, std::string("trajectory/") + ph + "/y"), 0.0, 1e-12) << ph;
   }
   EXPECT_GT(value(r, "trajectory/push/z"), 0.01 / L);

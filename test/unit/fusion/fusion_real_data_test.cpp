@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <random>
 
 #include "fusion_test_data.h"
 #include "soilbin_twin/fusion/attitude_math.h"
@@ -37,6 +36,20 @@ double percentile(std::vector<double> v, double p) {
 // interpolation, accelerometer quantised to 1 mg, gyroscope to 125 °/s over 16 bits; gyro bias
 // and |g| from the episode's initial rest; initial orientation and both boundary velocities
 // from the OMC; orientation from the gyro only inside the window.
+//
+// Per window, both estimates use the same samples and the same calibration (FUSION.md §6,
+// "the same data with the same rest calibration"):
+//  * de-drift: earth-frame acceleration q a - |g| z, q from the OMC orientation at the window
+//    start propagated by the gyro minus the rest bias, |g| = |mean accel| of the initial rest;
+//    integrated from the OMC start velocity by KinematicSmoother with the OMC end velocity as
+//    the one constraint (the stand-in for "velocity is zero at the final rest"), i.e. linear
+//    velocity de-drift;
+//  * naive: the same acceleration integrated twice from the same start, without the end
+//    constraint (gravity removed with the rest-estimated orientation, nothing else).
+// Windows: every window of the given length whose start lies on a 0.1 s grid through the
+// motion phase of each episode (about 230 per episode for 2 s), not a random draw: with 20
+// random windows per episode the median ratio naive / de-drift moved between 4.5 and 5.9 with
+// the seed (4.7 for the seed used before), so a handful of windows could not tell 4.7 from 5.
 
 struct ProjectLikeEpisode {
   std::vector<ImuMeasurement> imu;       // 150 Hz, quantised
@@ -88,9 +101,8 @@ struct WindowStats {
   std::vector<double> end_error_m, naive_error_m, path_m;
 };
 
-WindowStats broadWindows(double length_s, int per_episode) {
+WindowStats broadWindows(double length_s, double start_step_s = 0.1) {
   WindowStats st;
-  std::mt19937 rng(14);  // fixed seed
   for (int ep = 1; ep <= 4; ++ep) {
     const auto e = resampleEpisode(testdata::loadBroadEpisode(ep));
     EXPECT_GT(e.motion_end_s - e.motion_start_s, 15.0) << "episode " << ep;
@@ -104,10 +116,11 @@ WindowStats broadWindows(double length_s, int per_episode) {
     }
     bias /= static_cast<double>(r0.size());
     const double g = (acc / static_cast<double>(r0.size())).norm();
-    std::uniform_real_distribution<double> start(e.motion_start_s, e.motion_end_s - length_s);
     const double t_first = e.imu.front().time_s;
-    for (int w = 0; w < per_episode; ++w) {
-      const double ts = start(rng);
+    const int windows =
+        static_cast<int>(std::floor((e.motion_end_s - length_s - e.motion_start_s) / start_step_s));
+    for (int w = 0; w < windows; ++w) {
+      const double ts = e.motion_start_s + w * start_step_s;
       const std::size_t i0 = static_cast<std::size_t>(std::lround((ts - t_first) * 150.0));
       const std::size_t i1 = i0 + static_cast<std::size_t>(std::lround(length_s * 150.0));
       std::vector<ImuMeasurement> win(e.imu.begin() + i0, e.imu.begin() + i1 + 1);
@@ -142,18 +155,20 @@ void report(const char* name, const WindowStats& st) {
               median(st.naive_error_m) / median(st.end_error_m));
 }
 
-TEST(FusionBroad, TwoSecondWindowsMedianEndErrorBelow20mm) {
-  const auto st = broadWindows(2.0, 20);
+TEST(FusionBroad, TwoSecondWindowsMedianEndErrorBelow20mmAnd5xBetterThanNaive) {
+  const auto st = broadWindows(2.0);
   report("BROAD 2 s", st);
+  // Reached: 936 windows, median 13.4 mm, naive 72.5 mm (ratio 5.4).
+  EXPECT_GT(st.end_error_m.size(), 800u);
   EXPECT_LE(median(st.end_error_m), 0.020);
-  // Reached here: naive / de-drift = 4.4 on the 2 s windows (FUSION.md's 81-85 vs 15-19 mm is
-  // about 5); the 5x requirement is checked on the 3 s windows and on the x-io walk.
-  EXPECT_GE(median(st.naive_error_m), 3.0 * median(st.end_error_m));
+  EXPECT_GE(median(st.naive_error_m), 5.0 * median(st.end_error_m));
 }
 
 TEST(FusionBroad, ThreeSecondWindowsMedianEndErrorBelow35mmAnd5xBetterThanNaive) {
-  const auto st = broadWindows(3.0, 20);
+  const auto st = broadWindows(3.0);
   report("BROAD 3 s", st);
+  // Reached: 896 windows, median 28.9 mm, naive 157.7 mm (ratio 5.5).
+  EXPECT_GT(st.end_error_m.size(), 800u);
   EXPECT_LE(median(st.end_error_m), 0.035);
   EXPECT_GE(median(st.naive_error_m), 5.0 * median(st.end_error_m));
 }
@@ -201,8 +216,19 @@ TEST(FusionXioWalk, LoopClosureAndFarBetterThanNaive) {
   EXPECT_TRUE(r.has(kDuplicateStamps));  // 205 repeated rows in the file
   EXPECT_GE(r.rests.size(), 15u);        // 16 strides end in a stance
   EXPECT_NEAR(path, 24.0, 1.5);
-  // Reached: 107 mm. The issue asks <= 100 mm (x-io 82 mm with a continuously corrected
-  // AHRS); see FusionXioWalk.DISABLED_LoopClosureBelow100mm.
+  // Reached: 106.9 mm. The issue asks <= 100 mm (x-io 82 mm with a continuously corrected
+  // AHRS); see FusionXioWalk.DISABLED_LoopClosureBelow100mm. Not reached with the issue's
+  // method (gyro-only attitude while moving, zero velocity at every stance): it leaves about
+  // +10 mm of height per stride. With the gyro bias from the truly still samples
+  // (calibration_gyro_threshold_radps = 3 °/s) the horizontal closure falls to 15 mm but the
+  // vertical one grows to 177 mm; the 107 mm here take the bias over the whole quiet runs,
+  // which include foot motion (13-15.5 s, 34-35.5 s), and that bias partly offsets the height
+  // error. Tried without a robust gain: tilt-error states in the smoother (tilt observed by
+  // the stance zero-velocity updates), re-levelling at foot-flat instants, looser stance
+  // updates or updates on the stillest stance samples only, acceleration-dependent process
+  // noise, a second-order coning term. The x-io scheme re-implemented on this file reaches
+  // 76 mm only with the accelerometer in the attitude while moving (gain 0.5; 130 mm at gain
+  // 1, 339 mm at gain 2), which the issue rules out.
   EXPECT_LE(closure, 0.115);
   EXPECT_GE(naive.displacement().norm(), 5.0 * closure);
 }

@@ -1,2 +1,10 @@
 # SPDX-License-Identifier: MIT
-soilbin_add_unit_test(twin_tests SOURCES twin_config_test.cpp LIBS soilbin_twin_replay soilbin_compare)
+soilbin_add_unit_test(twin_tests SOURCES twin_config_test.cpp twin_pass_set_test.cpp LIBS soilbin_twin_replay soilbin_compare)
+# The diagnosis loop on the real DEM (tiny bed; a few minutes on two cores). Its cases share
+# one memoised twin, so the executable runs as one test (not one process per case). The
+# example effect of README "Add a physical effect" is compiled into this test only.
+add_executable(twin_diagnosis_e2e_test twin_diagnosis_e2e_test.cpp particle_interlocking_effect.cpp)
+target_link_libraries(twin_diagnosis_e2e_test PRIVATE soilbin_twin_replay soilbin_compare GTest::gtest GTest::gtest_main)
+target_compile_definitions(twin_diagnosis_e2e_test PRIVATE SOILBIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_test(NAME twin_diagnosis_e2e_test COMMAND twin_diagnosis_e2e_test WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(twin_diagnosis_e2e_test PROPERTIES TIMEOUT 1800)

@@ -19,6 +19,7 @@ TEST(TwinConfig, ShippedScenariosLoadAndTheirScenesToo) {
   for (const auto& e : fs::directory_iterator(fs::path(SOILBIN_SOURCE_DIR) / "config/twin")) {
     const std::string name = e.path().filename().string();
     if (name.find("scene") != std::string::npos) continue;  // DEM scenes: loaded below through their scenario
+    if (name.rfind("pass_set_", 0) == 0) continue;  // pass sets: twin_pass_set_test
     if (name.rfind("compare_", 0) == 0) {                    // comparison windows of a scenario
       EXPECT_NO_THROW(compare::CompareConfig::loadFile(e.path().string())) << name;
       continue;

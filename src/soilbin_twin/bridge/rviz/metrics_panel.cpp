@@ -3,11 +3,17 @@
 
 #include <QHeaderView>
 #include <QLabel>
+#include <QPainter>
+#include <QPen>
+#include <QPixmap>
+#include <QPolygonF>
 #include <QTimer>
 #include <QVBoxLayout>
 
+#include <algorithm>
 #include <cmath>
-#include <set>
+#include <map>
+#include <vector>
 
 namespace soilbin_twin::bridge {
 
@@ -19,6 +25,27 @@ QTableWidgetItem* item(const QString& text) {
   auto* i = new QTableWidgetItem(text);
   i->setFlags(i->flags() & ~Qt::ItemIsEditable);
   return i;
+}
+
+/// Error [%] over the versions as a polyline, lowest and highest value at the box edges;
+/// the last point (the newest version) as a dot.
+QPixmap sparkline(const std::vector<double>& errors) {
+  QPixmap p(72, 18);
+  p.fill(Qt::transparent);
+  if (errors.empty()) return p;
+  const auto [lo, hi] = std::minmax_element(errors.begin(), errors.end());
+  const double span = *hi - *lo > 0 ? *hi - *lo : 1.0;
+  QPolygonF line;
+  for (size_t i = 0; i < errors.size(); ++i)
+    line << QPointF(errors.size() > 1 ? 2.0 + 68.0 * i / (errors.size() - 1) : 36.0,
+                    16.0 - 14.0 * (errors[i] - *lo) / span);
+  QPainter g(&p);
+  g.setRenderHint(QPainter::Antialiasing);
+  g.setPen(QPen(QColor(40, 90, 200), 1.5));
+  g.drawPolyline(line);
+  g.setBrush(QColor(200, 40, 40));
+  g.drawEllipse(line.back(), 2.0, 2.0);
+  return p;
 }
 
 }  // namespace
@@ -33,39 +60,83 @@ MetricsPanel::MetricsPanel(QWidget* parent) : rviz::Panel(parent) {
   table_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
   table_->verticalHeader()->hide();
   layout->addWidget(table_, 3);
-  layout->addWidget(new QLabel("Error history (% per model version)"));
-  history_ = new QTableWidget(0, 1);
-  history_->setHorizontalHeaderLabels({"model"});
+  layout->addWidget(new QLabel("Error history (% per model version) topic"));
+  history_topic_edit_ = new QLineEdit("/twin/error_history");
+  layout->addWidget(history_topic_edit_);
+  history_ = new QTableWidget(0, 2);
+  history_->setHorizontalHeaderLabels({"metric", "trend"});
+  history_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
   history_->verticalHeader()->hide();
-  layout->addWidget(history_, 1);
+  history_->setIconSize(QSize(72, 18));
+  layout->addWidget(history_, 2);
   setLayout(layout);
   connect(topic_edit_, SIGNAL(editingFinished()), this, SLOT(onTopicEdited()));
+  connect(history_topic_edit_, SIGNAL(editingFinished()), this, SLOT(onTopicEdited()));
   auto* timer = new QTimer(this);
   connect(timer, SIGNAL(timeout()), this, SLOT(refresh()));
   timer->start(250);
-  subscribe(topic_edit_->text().toStdString());
+  subscribe();
 }
 
-void MetricsPanel::subscribe(const std::string& topic) {
+void MetricsPanel::subscribe() {
   sub_.shutdown();
+  history_sub_.shutdown();
+  const auto topic = topic_edit_->text().toStdString(), history = history_topic_edit_->text().toStdString();
   if (!topic.empty()) sub_ = nh_.subscribe(topic, 5, &MetricsPanel::onMetrics, this);
+  if (!history.empty()) history_sub_ = nh_.subscribe(history, 1, &MetricsPanel::onHistory, this);
 }
 
 void MetricsPanel::onTopicEdited() {
-  subscribe(topic_edit_->text().toStdString());
+  subscribe();
   Q_EMIT configChanged();
 }
 
 void MetricsPanel::onMetrics(const MetricArray::ConstPtr& m) {
   std::lock_guard<std::mutex> lock(mutex_);
   latest_ = m;
-  for (const auto& x : m->metrics)
-    if (std::isfinite(x.error)) error_by_version_[m->model_version][x.name] = x.error;
   dirty_ = true;
+}
+
+void MetricsPanel::onHistory(const MetricArray::ConstPtr& m) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  history_msg_ = m;
+  history_dirty_ = true;
+}
+
+void MetricsPanel::fillHistory() {
+  // Versions (window) and metrics (name) in the order they first appear.
+  QStringList versions, names;
+  std::map<QString, std::map<QString, double>> error;  // metric → version → error [%]
+  for (const auto& x : history_msg_->metrics) {
+    const QString n = QString::fromStdString(x.name), v = QString::fromStdString(x.window);
+    if (!versions.contains(v)) versions << v;
+    if (!names.contains(n)) names << n;
+    error[n][v] = x.error;
+  }
+  history_->setColumnCount(2 + versions.size());
+  history_->setHorizontalHeaderLabels(QStringList{"metric", "trend"} + versions);
+  history_->setRowCount(names.size());
+  for (int r = 0; r < names.size(); ++r) {
+    std::vector<double> trend;
+    history_->setItem(r, 0, item(names[r]));
+    for (int c = 0; c < versions.size(); ++c) {
+      const auto it = error[names[r]].find(versions[c]);
+      const bool has = it != error[names[r]].end() && std::isfinite(it->second);
+      if (has) trend.push_back(it->second);
+      history_->setItem(r, 2 + c, item(has ? number(it->second) : QString("-")));
+    }
+    auto* spark = item(QString());
+    spark->setData(Qt::DecorationRole, sparkline(trend));
+    history_->setItem(r, 1, spark);
+  }
 }
 
 void MetricsPanel::refresh() {
   std::lock_guard<std::mutex> lock(mutex_);
+  if (history_dirty_ && history_msg_) {
+    history_dirty_ = false;
+    fillHistory();
+  }
   if (!dirty_ || !latest_) return;
   dirty_ = false;
   table_->setRowCount(static_cast<int>(latest_->metrics.size()));
@@ -78,38 +149,20 @@ void MetricsPanel::refresh() {
     table_->setItem(r, 4, item(QString::fromStdString(x.unit)));
     table_->setItem(r, 5, item(QString::fromStdString(x.window)));
   }
-  std::set<std::string> names;
-  for (const auto& [v, errors] : error_by_version_)
-    for (const auto& [n, e] : errors) names.insert(n);
-  QStringList header{"model"};
-  for (const auto& n : names) header << QString::fromStdString(n);
-  history_->setColumnCount(header.size());
-  history_->setHorizontalHeaderLabels(header);
-  history_->setRowCount(static_cast<int>(error_by_version_.size()));
-  int r = 0;
-  for (const auto& [v, errors] : error_by_version_) {
-    history_->setItem(r, 0, item(QString::number(v)));
-    int c = 1;
-    for (const auto& n : names) {
-      const auto it = errors.find(n);
-      history_->setItem(r, c++, item(it == errors.end() ? QString("-") : number(it->second)));
-    }
-    ++r;
-  }
 }
 
 void MetricsPanel::load(const rviz::Config& config) {
   rviz::Panel::load(config);
   QString topic;
-  if (config.mapGetString("Topic", &topic)) {
-    topic_edit_->setText(topic);
-    subscribe(topic.toStdString());
-  }
+  if (config.mapGetString("Topic", &topic)) topic_edit_->setText(topic);
+  if (config.mapGetString("History Topic", &topic)) history_topic_edit_->setText(topic);
+  subscribe();
 }
 
 void MetricsPanel::save(rviz::Config config) const {
   rviz::Panel::save(config);
   config.mapSetValue("Topic", topic_edit_->text());
+  config.mapSetValue("History Topic", history_topic_edit_->text());
 }
 
 }  // namespace soilbin_twin::bridge

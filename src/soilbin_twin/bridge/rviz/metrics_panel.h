@@ -10,7 +10,6 @@
 #include <QLineEdit>
 #include <QTableWidget>
 
-#include <map>
 #include <mutex>
 #include <string>
 
@@ -18,9 +17,11 @@ namespace soilbin_twin::bridge {
 
 /// rviz panel `soilbin_twin/MetricsPanel`: a table of metric / measured / twin / error [%]
 /// / unit / window from a soilbin_twin/MetricArray topic (default `/twin/metrics`), and
-/// below it the error history: one row per model_version with each metric's last error,
-/// so that successive calibrated models can be compared. The topic is saved in the .rviz
-/// config (`Topic:`).
+/// below it the error history of the model versions from a second MetricArray topic
+/// (default `/twin/error_history`, as the twin node publishes a ledger: name = metric,
+/// window = version id, error [%]): one row per metric with a sparkline of its error over
+/// the versions and the error of each version. The topics are saved in the .rviz config
+/// (`Topic:`, `History Topic:`).
 class MetricsPanel : public rviz::Panel {
   Q_OBJECT
 
@@ -34,18 +35,20 @@ class MetricsPanel : public rviz::Panel {
   void refresh();
 
  private:
-  void subscribe(const std::string& topic);
+  void subscribe();
   void onMetrics(const MetricArray::ConstPtr& m);
+  void onHistory(const MetricArray::ConstPtr& m);
+  void fillHistory();
 
   ros::NodeHandle nh_;
-  ros::Subscriber sub_;
+  ros::Subscriber sub_, history_sub_;
   QLineEdit* topic_edit_;
+  QLineEdit* history_topic_edit_;
   QTableWidget* table_;
   QTableWidget* history_;
   std::mutex mutex_;
-  MetricArray::ConstPtr latest_;
-  std::map<int, std::map<std::string, double>> error_by_version_;  // model_version → metric → error [%]
-  bool dirty_ = false;
+  MetricArray::ConstPtr latest_, history_msg_;
+  bool dirty_ = false, history_dirty_ = false;
 };
 
 }  // namespace soilbin_twin::bridge

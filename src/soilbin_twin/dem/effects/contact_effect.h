@@ -22,6 +22,8 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -68,6 +70,26 @@ class ContactEffect {
   /// Adds the effect's force on particle i of each contact to `force[c]` [N].
   virtual void accumulate(const ContactBatch& batch, Eigen::Vector3d* force) const = 0;
 };
+
+/// Yield strength Y of every material, by material index [Pa] (+inf where not given).
+inline std::vector<double> yieldStrengths(const MaterialTable& materials) {
+  std::vector<double> y;
+  for (int m = 0; m < materials.size(); ++m) y.push_back(materials.material(m).yield_strength_pa);
+  return y;
+}
+
+/// Kinetic friction of coefficient `mu` against the tangential slip of contact c, loaded by
+/// the hysteretic spring's elastic normal force K1 delta, K1 = 5 R* min(Y_i, Y_j)
+/// (PHYSICS.md 1.1; `yield_pa` from yieldStrengths()): F = -mu K1 delta v_t / |v_t|.
+/// Zero without slip or where neither material has a yield strength.
+inline Eigen::Vector3d kineticFriction(const ContactBatch& b, size_t c, double mu, const std::vector<double>& yield_pa) {
+  const Eigen::Vector3d& n = b.normal[c];
+  const Eigen::Vector3d v_t = b.v_rel[c] - b.v_rel[c].dot(n) * n;
+  const double speed = v_t.norm();
+  const double y = std::min(yield_pa[b.material_i[c]], yield_pa[b.material_j[c]]);
+  if (speed < 1e-9 || !std::isfinite(y) || b.overlap[c] <= 0.0) return Eigen::Vector3d::Zero();
+  return (-mu * 5.0 * b.r_star[c] * y * b.overlap[c] / speed) * v_t;
+}
 
 /// Reads `params` (may be absent) of an effect's YAML entry against its parameters(),
 /// fills defaults and calls configure(). Throws core::ConfigError on bad or unknown keys.

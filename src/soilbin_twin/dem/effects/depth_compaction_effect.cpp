@@ -1,9 +1,17 @@
 // SPDX-License-Identifier: MIT
-// Depth-dependent compaction surrogate: particle-particle contacts below a reference height
-// z_ref get an extra elastic normal force F = g (z_ref - z_c) delta n for z_c < z_ref, with
-// g the stiffness gradient [N/m per m of depth] and z_c the contact point height. It makes
-// the bed stiffer with depth, one of the nested extensions of PHYSICS.md 5.3 / 6.1 (signature:
-// slope and curvature of penetration resistance versus depth). g = 0 is the baseline.
+// Depth-dependent compaction: the soil's bond strength grows with depth below the surface,
+// as in a bin whose lower layers were compacted by the soil above and by earlier passes
+// (bulk density and cone resistance rising with depth; paper Fig. 19 shows the measured
+// VP resistance climbing faster with depth than the uniform model). Form: an extra linear
+// cohesion between particles, F = -g (z_ref - z_c) A n for z_c < z_ref, with A = 4 pi R*
+// delta the area of the pair table's linear cohesion for particle pairs (EDEM original,
+// contact_law.h; PHYSICS.md 1.4), so g (z_ref - z_c) adds to the pair's energy density k,
+// z_c the contact point's height, z_ref the surface height and g the cohesion-energy-density
+// gradient [J/m^3 per m of depth]. A first version stiffened the contacts instead; a stiffer
+// contact overlaps less, so its linear cohesion fell and the bed swelled: the opposite sign
+// of compaction (measured on the small bed: HP force -50 %, sensor lifted 16 mm).
+// Signature: VP resistance steepening with depth, HP and sweep forces rising in proportion
+// to their depth, little change at the surface. g = 0 is the baseline.
 #include <algorithm>
 
 #include "soilbin_twin/dem/effects/registry.h"
@@ -15,20 +23,21 @@ class DepthCompactionEffect : public ContactEffect {
  public:
   std::string type() const override { return "depth_compaction"; }
   std::vector<EffectParameter> parameters() const override {
-    return {{"stiffness_gradient_n_per_m2", "extra normal stiffness per metre of depth [N/m/m]",
-             core::Range::closed(0.0, 1.0e9), 0.0},
-            {"reference_height_m", "height z_ref where the extra stiffness is zero [m]",
+    return {{"cohesion_gradient_j_per_m4", "extra cohesion energy density per metre of depth g [J/m^3/m]",
+             core::Range::closed(0.0, 1.0e10), 0.0},
+            {"reference_height_m", "height z_ref where the extra cohesion is zero (the bed surface) [m]",
              core::Range::closed(-100.0, 100.0), 0.0}};
   }
   void configure(const EffectValues& v, const MaterialTable&) override {
-    gradient_ = v.at("stiffness_gradient_n_per_m2");
+    gradient_ = v.at("cohesion_gradient_j_per_m4");
     z_ref_ = v.at("reference_height_m");
   }
   void accumulate(const ContactBatch& b, Eigen::Vector3d* force) const override {
+    constexpr double kFourPi = 12.566370614359172;
     for (size_t c = 0; c < b.size; ++c) {
-      if (b.geometry[c]) continue;
+      if (b.geometry[c] || b.overlap[c] <= 0.0) continue;
       const double depth = std::max(0.0, z_ref_ - b.point[c].z());
-      force[c] += (gradient_ * depth * b.overlap[c]) * b.normal[c];
+      force[c] -= (gradient_ * depth * kFourPi * b.r_star[c] * b.overlap[c]) * b.normal[c];
     }
   }
 

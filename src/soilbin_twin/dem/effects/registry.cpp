@@ -5,14 +5,35 @@
 
 namespace soilbin_twin::dem {
 
-const std::vector<EffectRegistration>& contactEffectRegistry() {
-  static const std::vector<EffectRegistration> table = {
+namespace {
+std::vector<EffectRegistration>& table() {
+  static std::vector<EffectRegistration> rows = {
       {"soil_tool_adhesion", &makeSoilToolAdhesionEffect,
        "linear adhesion F = k_a A on particle-geometry contacts only"},
       {"depth_compaction", &makeDepthCompactionEffect,
-       "extra normal stiffness growing linearly with depth below a reference height"},
+       "extra particle cohesion growing linearly with depth below the surface (compacted subsoil)"},
+      {"rate_dependent_damping", &makeRateDependentDampingEffect,
+       "viscous normal dashpot F = -eta R* v_n on every contact: resistance grows with speed"},
+      {"capillary_cohesion", &makeCapillaryCohesionEffect,
+       "liquid-bridge attraction F = 2 pi R* gamma cos(theta) between touching particles (moisture)"},
+      {"soil_tool_friction", &makeSoilToolFrictionEffect,
+       "added kinetic friction dmu K1 delta on particle-tool contacts (rough tool faces)"},
   };
-  return table;
+  return rows;
+}
+}  // namespace
+
+const std::vector<EffectRegistration>& contactEffectRegistry() { return table(); }
+
+bool registerContactEffect(const EffectRegistration& registration) {
+  if (!registration.type || !*registration.type || !registration.make)
+    throw std::invalid_argument("registerContactEffect: an effect needs a type name and a factory");
+  for (const auto& r : table())
+    if (std::string(r.type) == registration.type)
+      throw std::invalid_argument("registerContactEffect: effect type '" + std::string(registration.type) +
+                                  "' is already registered");
+  table().push_back(registration);
+  return true;
 }
 
 std::unique_ptr<ContactEffect> makeContactEffect(const std::string& type) {

@@ -1,0 +1,43 @@
+// SPDX-License-Identifier: MIT
+// Extra soil-tool friction (a rougher or rusted steel face than the pair table's
+// mu_s = 0.7): a sliding force F_t = -dmu K1 delta t on particle-geometry contacts, with
+// t = v_t / |v_t| the direction of the tangential slip, K1 delta the elastic normal force
+// of the hysteretic spring (K1 = 5 R* min(Y_i, Y_j), PHYSICS.md 1.1; the tool's Y is not
+// given, so the particle's is used) and dmu the added friction coefficient. It is applied
+// as kinetic friction on top of the base model's tangential spring (no extra history).
+// Signature: forces that grow with the tool's sliding area, the sweep's long blade faces
+// much more than the HP cone; nothing changes inside the soil. dmu = 0 is the baseline.
+#include "soilbin_twin/dem/effects/registry.h"
+
+namespace soilbin_twin::dem {
+namespace {
+
+class SoilToolFrictionEffect : public ContactEffect {
+ public:
+  std::string type() const override { return "soil_tool_friction"; }
+  std::vector<EffectParameter> parameters() const override {
+    return {{"friction_increase", "added kinetic friction coefficient dmu of soil on tools [-]",
+             core::Range::closed(0.0, 2.0), 0.0}};
+  }
+  void configure(const EffectValues& v, const MaterialTable& materials) override {
+    dmu_ = v.at("friction_increase");
+    yield_pa_ = yieldStrengths(materials);
+  }
+  void accumulate(const ContactBatch& b, Eigen::Vector3d* force) const override {
+    if (dmu_ == 0.0) return;
+    for (size_t c = 0; c < b.size; ++c)
+      if (b.geometry[c]) force[c] += kineticFriction(b, c, dmu_, yield_pa_);
+  }
+
+ private:
+  double dmu_ = 0.0;
+  std::vector<double> yield_pa_;  // per material index [Pa]
+};
+
+}  // namespace
+
+std::unique_ptr<ContactEffect> makeSoilToolFrictionEffect() {
+  return std::make_unique<SoilToolFrictionEffect>();
+}
+
+}  // namespace soilbin_twin::dem

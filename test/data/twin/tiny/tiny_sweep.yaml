@@ -1,0 +1,11 @@
+# SPDX-License-Identifier: MIT
+twin:
+  scene_file: tiny_scene.yaml
+  tool: sweep
+  measured_meshes: [../../../../config/tools/sweep_small.stl]
+  box_start_bin_x_m: 1.16
+  tool_start_box_x_m: 0.02
+  tool_end_margin_m: 0.05
+  tool_depth_override_m: 0.04
+  output_period_s: 0.01
+  place_sensor: false

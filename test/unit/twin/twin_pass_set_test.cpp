@@ -1,0 +1,129 @@
+// SPDX-License-Identifier: MIT
+// Pass sets, effect specs, the VP scenario's checks and the merge of scenario records
+// (no DEM run: everything here is refused or merged before a step is taken).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "soilbin_twin/core/yaml_config.h"
+#include "soilbin_twin/dem/scene_config.h"
+#include "soilbin_twin/twin/pass_set.h"
+#include "twin_test_passes.h"
+
+namespace soilbin_twin::twin {
+namespace {
+namespace fs = std::filesystem;
+const std::string kConfig = std::string(SOILBIN_SOURCE_DIR) + "/config/twin/";
+
+std::string messageOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
+}
+
+std::string writeTemp(const std::string& name, const std::string& text) {
+  const fs::path p = fs::temp_directory_path() / name;
+  std::ofstream(p) << text;
+  return p.string();
+}
+
+TEST(PassSet, ShippedSetLoadsWithItsThreeScenarios) {
+  const auto s = PassSetConfig::loadFile(kConfig + "pass_set_small.yaml");
+  ASSERT_TRUE(s.hp && s.sweep && s.vp);
+  EXPECT_EQ(s.hp->tool, "hp");
+  EXPECT_EQ(s.sweep->tool, "sweep");
+  EXPECT_EQ(s.vp->tool, "vp");
+  EXPECT_DOUBLE_EQ(s.vp->vp_cone_area_m2, 3.85e-3);
+  EXPECT_DOUBLE_EQ(s.vp->vp_record_cone_area_m2, 1.0e-4);
+}
+
+TEST(PassSet, BadSetsNameTheKey) {
+  const std::string wrong = writeTemp("_test_set_wrong.yaml", "pass_set:\n  sweep: " + kConfig + "set_small_hp.yaml\n");
+  EXPECT_NE(messageOf([&] { PassSetConfig::loadFile(wrong); }).find("is a 'hp' scenario, not 'sweep'"), std::string::npos);
+  const std::string missing = writeTemp("_test_set_missing.yaml", "pass_set:\n  hp: no_such_file.yaml\n");
+  EXPECT_NE(messageOf([&] { PassSetConfig::loadFile(missing); }).find("no_such_file.yaml"), std::string::npos);
+  const std::string empty = writeTemp("_test_set_empty.yaml", "pass_set: {}\n");
+  EXPECT_NE(messageOf([&] { PassSetConfig::loadFile(empty); }).find("at least one of hp, sweep, vp"), std::string::npos);
+  const std::string extra = writeTemp("_test_set_extra.yaml", "pass_set:\n  hp: " + kConfig + "set_small_hp.yaml\n  hpp: x.yaml\n");
+  EXPECT_NE(messageOf([&] { PassSetConfig::loadFile(extra); }).find("hpp"), std::string::npos);
+  for (const char* f : {"_test_set_wrong.yaml", "_test_set_missing.yaml", "_test_set_empty.yaml", "_test_set_extra.yaml"})
+    fs::remove(fs::temp_directory_path() / f);
+}
+
+TEST(PassSet, PaperSetFitsItsBed) {
+  // The paper's geometry (3 x 0.7 x 0.5 m, HP and sweep at 0.25 m, VP at five points): too
+  // big to run in a test, but every scenario must accept the paper's passes.
+  const auto s = PassSetConfig::loadFile(kConfig + "pass_set_paper.yaml");
+  ASSERT_TRUE(s.hp && s.sweep && s.vp);
+  EXPECT_EQ(messageOf([&] { TwinReplay(*s.hp, test::horizontalPass("hp_sweep", 3.0), dem::loadSceneConfig(s.hp->scene_file)); }), "");
+  EXPECT_EQ(messageOf([&] { TwinReplay(*s.sweep, test::horizontalPass("hp_sweep", 3.0), dem::loadSceneConfig(s.sweep->scene_file)); }), "");
+  EXPECT_EQ(messageOf([&] { TwinReplay(*s.vp, test::verticalPass(1.25, 0.3), dem::loadSceneConfig(s.vp->scene_file)); }), "");
+}
+
+TEST(PassSet, ToolsThatDoNotFitTheBedAreRefused) {
+  // the paper's 0.3 m sweep on the 0.16 m wide small bed
+  auto sweep = TwinConfig::loadFile(kConfig + "set_small_sweep.yaml");
+  sweep.measured_meshes = {std::string(SOILBIN_SOURCE_DIR) + "/config/tools/sweep.stl"};
+  const auto scene = dem::loadSceneConfig(sweep.scene_file);
+  const std::string wide = messageOf([&] { TwinReplay(sweep, test::horizontalPass("sweep", 2.0), scene); });
+  EXPECT_NE(wide.find("m wide: it does not fit the 0.16 m wide bed"), std::string::npos) << "[" << wide << "]";
+  // the paper's 0.25 m depth in the 0.11 m deep small bed
+  auto hp = TwinConfig::loadFile(kConfig + "set_small_hp.yaml");
+  hp.tool_depth_override_m = -1.0;
+  const std::string deep = messageOf([&] { TwinReplay(hp, test::horizontalPass("hp", 2.0), scene); });
+  EXPECT_NE(deep.find("tool depth 0.25 m does not fit the bed"), std::string::npos) << deep;
+}
+
+TEST(EffectSpec, DefaultsFilledAndBadInputNamed) {
+  const auto s = makeEffectSpec("depth_compaction", {{"cohesion_gradient_j_per_m4", 2e6}});
+  EXPECT_DOUBLE_EQ(s.values.at("cohesion_gradient_j_per_m4"), 2e6);
+  EXPECT_DOUBLE_EQ(s.values.at("reference_height_m"), 0.0);  // default filled in
+  EXPECT_NE(messageOf([] { makeEffectSpec("moisture", {}); }).find("registered: soil_tool_adhesion"), std::string::npos);
+  EXPECT_NE(messageOf([] { makeEffectSpec("capillary_cohesion", {{"tension", 1.0}}); }).find("surface_tension_n_per_m"),
+            std::string::npos);
+  const std::string range = messageOf([] { makeEffectSpec("soil_tool_friction", {{"friction_increase", -0.1}}); });
+  EXPECT_NE(range.find("friction_increase = -0.1"), std::string::npos) << range;
+  EXPECT_NE(range.find("[0, 2]"), std::string::npos) << range;
+}
+
+TEST(VpScenario, PassesWithoutUsablePointsAreRefused) {
+  const auto c = TwinConfig::loadFile(kConfig + "set_small_vp.yaml");
+  const auto scene = dem::loadSceneConfig(c.scene_file);
+  // a horizontal pass has no VP points
+  EXPECT_NE(messageOf([&] { TwinReplay(c, test::horizontalPass("hp", 2.0), scene); }).find("used tool 'hp'"),
+            std::string::npos);
+  core::PassRecord no_points = test::verticalPass(1.25, 0.08);
+  for (auto& s : no_points.cart) s.vp_point = -1;
+  EXPECT_NE(messageOf([&] { TwinReplay(c, no_points, scene); }).find("no vertical-penetrometer points"), std::string::npos);
+  const std::string outside = messageOf([&] { TwinReplay(c, test::verticalPass(2.25, 0.08), scene); });
+  EXPECT_NE(outside.find("bin x 2.25 m"), std::string::npos) << outside;
+  EXPECT_NE(outside.find("lies inside the DEM box"), std::string::npos) << outside;
+  EXPECT_EQ(messageOf([&] { TwinReplay(c, test::verticalPass(1.25, 0.08), scene); }), "");
+}
+
+TEST(MergeRuns, HpRowsCarryTheSweepAndTheVpPoints) {
+  core::TruthRun hp, sweep, vp;
+  hp.setPassColumn("x_m", {0.0, 1.2, 1.3});
+  hp.setPassColumn("hp_cone_force_n", {0.0, 50.0, 60.0});
+  hp.metadata["spheres"] = 1500;
+  sweep.setPassColumn("x_m", {0.0, 1.1, 1.4});
+  sweep.setPassColumn("sweep_force_n", {0.0, 100.0, 400.0});
+  vp.addVpPoint({1.25, 0.0, {0.01, 0.02}, {1.0, 2.0}});
+  const auto m = mergeRuns(&hp, &sweep, &vp);
+  ASSERT_EQ(m.x().size(), 3u);
+  EXPECT_DOUBLE_EQ(m.column("hp_cone_force_n")[2], 60.0);
+  EXPECT_NEAR(m.column("sweep_force_n")[1], 200.0, 1e-9);  // 1.2 m: a third of the way 1.1 -> 1.4
+  EXPECT_NEAR(m.column("sweep_force_n")[2], 300.0, 1e-9);
+  ASSERT_EQ(m.vpPoints().size(), 1u);
+  EXPECT_DOUBLE_EQ(m.metadata.at("hp.spheres"), 1500);
+  const auto only_vp = mergeRuns(nullptr, nullptr, &vp);
+  EXPECT_TRUE(only_vp.x().empty());
+  EXPECT_EQ(only_vp.vpPoints().size(), 1u);
+}
+
+}  // namespace
+}  // namespace soilbin_twin::twin
