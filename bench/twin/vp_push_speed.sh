@@ -12,7 +12,7 @@ BUILD="${1:-build}"; shift || true
 SPEEDS=("${@:-0.02 0.05 0.1 0.2}")
 read -r -a SPEEDS <<< "${SPEEDS[*]}"
 BIN="$BUILD/devel/lib/soilbin_twin"
-OUT="$BUILD/bench_vp_push_speed"; mkdir -p "$OUT"
+mkdir -p "$BUILD/bench_vp_push_speed"; OUT="$(cd "$BUILD/bench_vp_push_speed" && pwd)"
 # The cart motion of a VP pass: recorded once from the analytic truth through the chain.
 if ! ls "$OUT"/motion/*_vp_pass*.bag > /dev/null 2>&1; then
   scripts/record_passes.sh "$BUILD" config/truth/analytic_pass.yaml "$OUT/motion" "$OUT/log" \

@@ -2,7 +2,8 @@
 # Vertical penetrometer on the small diagnosis bed: the VP point of the measured pass inside
 # the box (bin x 1.25 m of the five 0.5 m apart) pushed to 0.08 m with the simulation's
 # 38.5 cm² cone (paper 2.9). Push speed 0.1 m/s instead of the paper's 0.02 m/s: the check
-# bench/twin/vp_push_speed.sh (README "VP push speed") shows the resistance unchanged.
+# bench/twin/vp_push_speed.sh (README "VP push speed") shows the resistance below 3 cm
+# unchanged within the bed-to-bed scatter, the top 3 cm 32 % low (0.05 m/s: all bands within 8 %).
 twin:
   scene_file: set_small_scene.yaml
   tool: vp

@@ -38,7 +38,7 @@ if(TARGET twin_node)
   endif()
   add_test(NAME ros.twin_rviz_test
     COMMAND ${_netns} ${CMAKE_CURRENT_SOURCE_DIR}/twin_rviz_test.sh ${_env} $<TARGET_FILE:twin_rviz_test> ${CMAKE_BINARY_DIR})
-  set_tests_properties(ros.twin_rviz_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 400
+  set_tests_properties(ros.twin_rviz_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 1100
     ENVIRONMENT "ROS_HOME=${CMAKE_BINARY_DIR}/test_ros_home/twin_rviz_test")
   # Bad input end to end: bags without the needed topics, scenarios that do not fit, a
   # missing ledger; the node must exit non-zero naming what is missing (twin_bad_input_test.sh).

@@ -95,12 +95,13 @@ grep -q "soilbin_twin/MetricsPanel" "$WORK/rviz.log" && grep -i "fail\|error" "$
   scenario:="$WORK/scenario.yaml" out:="$WORK/run.yaml" snapshot_period_s:=0.5 ledger:="$WORK/ledger.yaml" \
   > "$WORK/twin.log" 2>&1 &
 PIDS+=($!)
-for _ in $(seq 330); do
+# On a fresh build the small bed is deposited and trenched first (minutes on two busy cores).
+for _ in $(seq 900); do
   [ -s "$WORK/run.yaml" ] && break
   kill -0 "${PIDS[-1]}" 2> /dev/null || { tail -20 "$WORK/twin.log"; fail "twin launch ended without a run record"; }
   sleep 1
 done
-[ -s "$WORK/run.yaml" ] || { tail -20 "$WORK/twin.log"; fail "no run record after 330 s"; }
+[ -s "$WORK/run.yaml" ] || { tail -20 "$WORK/twin.log"; fail "no run record after 900 s"; }
 grep "twin:" "$WORK/twin.log" | tail -4
 sleep 6
 shot "$WORK/twin_rviz.png" || fail "no screenshot"
