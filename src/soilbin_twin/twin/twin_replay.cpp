@@ -10,6 +10,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <unistd.h>
+
 #include "soilbin_twin/core/yaml_config.h"
 #include "soilbin_twin/dem/effects/registry.h"
 #include "soilbin_twin/dem/motion_profile.h"
@@ -91,22 +93,26 @@ TrenchedBed loadTrenchedBed(const dem::SceneConfig& scene, const std::string& ca
   std::snprintf(name, sizeof(name), "/trench_%016llx", static_cast<unsigned long long>(key));
   const std::string ckpt = cache_dir + name + ".ckpt", meta = cache_dir + name + ".yaml";
   TrenchedBed out;
+  auto bed = dem::loadOrDepositBed(base, cache_dir);  // also gives the replay's engine settings
+  const dem::SimulationConfig engine = bed->config();
   if (!std::filesystem::exists(ckpt) || !std::filesystem::exists(meta)) {
-    auto sim = dem::loadOrDepositBed(base, cache_dir);
+    auto sim = std::move(bed);
     const auto trench = dem::trenchAndPlace(base, *sim);
-    const std::string tmp = ckpt + ".tmp";
+    // unique names, then renamed: parallel replays never read a half-written file
+    const std::string tmp = ckpt + ".tmp." + std::to_string(::getpid());
+    const std::string meta_tmp = meta + ".tmp." + std::to_string(::getpid());
     sim->saveCheckpoint(tmp, key);
-    std::ofstream m(meta + ".tmp");
+    std::ofstream m(meta_tmp);
     m.precision(17);
     const auto& a = trench.after;
     m << "clump: " << trench.clump << "\nspheres: " << a.spheres << "\nbodies: " << a.bodies
       << "\nsurface_height_m: " << a.surface_height_m << "\nbulk_density_kg_per_m3: " << a.bulk_density_kg_per_m3
       << "\ncore_bulk_density_kg_per_m3: " << a.core_bulk_density_kg_per_m3
       << "\ncoordination_number: " << a.coordination_number << "\nsettled: " << (a.settled ? "true" : "false") << "\n";
-    if (!m) throw std::runtime_error("cannot write the trenched-bed report " + meta + ".tmp");
+    if (!m) throw std::runtime_error("cannot write the trenched-bed report " + meta_tmp);
     m.close();
     std::filesystem::rename(tmp, ckpt);
-    std::filesystem::rename(meta + ".tmp", meta);
+    std::filesystem::rename(meta_tmp, meta);
   }
   auto m = core::ConfigNode::loadFile(meta);
   out.clump = static_cast<int>(m.integer("clump", core::Range::closed(0, 1e9)));
@@ -119,12 +125,7 @@ TrenchedBed loadTrenchedBed(const dem::SceneConfig& scene, const std::string& ca
   out.after.settled = m.boolean("settled");
   out.after.from_cache = true;
   m.finish();
-  dem::SimulationConfig engine = base.simulation;
-  {
-    // the engine settings of a loaded bed (deposition may change the step): from the bed
-    auto bed = dem::loadOrDepositBed(base, cache_dir);
-    engine = bed->config();
-  }
+  bed.reset();
   out.sim = std::make_unique<dem::Simulation>(scene.materials, engine, scene.makeEffects());
   out.sim->loadCheckpoint(ckpt, key);
   return out;
