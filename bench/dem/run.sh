@@ -4,7 +4,9 @@
 # settled 20 000-sphere bed of ../shared/bench/liggghts (in.deposit) with the tine of
 # in.bench_tool pulled at 0.5 m/s, 0.15 m deep, dt = 9.2e-6 s. Our engine runs at 1 and 2
 # OpenMP threads on the very bed LIGGGHTS deposited (bed_xyzr.txt), LIGGGHTS at 1 and 2
-# MPI ranks. Prints particle-steps/s, bytes per particle, the ratio and the tool forces.
+# MPI ranks. Prints particle-steps/s, bytes per particle, the ratio and the tool forces:
+# ours with the paper's EDEM contact model, ours with the LIGGGHTS decks' model
+# (config/dem/bench_scene_liggghts_model.yaml) and LIGGGHTS', side by side.
 # With BULK=1 it also deposits our own beds at 2900 and 2000 kg/m^3 and prints their bulk
 # density (paper: 1402 and 1009 kg/m^3).
 #
@@ -53,6 +55,11 @@ for nt in 1 2; do
   CPU[s$nt]=$(grep '^RESULT' out.soilbin_t$nt | sed 's/.*psteps_per_cpu_s=\([^ ]*\).*/\1/')
   BYTES=$(grep '^RESULT' out.soilbin_t$nt | sed 's/.*bytes_per_particle=\([^ ]*\).*/\1/')
 done
+# the same scene with the LIGGGHTS decks' contact model (bench_scene_liggghts_model.yaml):
+# tells the engines' tool-force difference apart from the models'
+OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-PASSIVE} "$BENCH" --scene "$REPO/config/dem/bench_scene_liggghts_model.yaml" --bed-xyzr bed_xyzr.txt --zsurf 0.32 --dt 9.2e-6 --threads 2 \
+  --steps "$NSTEPS" --case tool --force-out force_soilbin_ligmodel_t2.txt > out.soilbin_ligmodel_t2 2>&1 || { cat out.soilbin_ligmodel_t2; exit 1; }
+RATE[m2]=$(grep '^RESULT' out.soilbin_ligmodel_t2 | sed 's/.*psteps_per_s=\([^ ]*\).*/\1/')
 liggghts -in in.bench_tool -var nsteps "$NSTEPS" -var ffile force_liggghts_np1.txt -log log.lig_np1 > out.lig_np1 2>&1
 mpirun --allow-run-as-root -np 2 liggghts -in in.bench_tool -var nsteps "$NSTEPS" -var ffile force_liggghts_np2.txt \
   -log log.lig_np2 > out.lig_np2 2>&1
@@ -63,6 +70,7 @@ LIG_BYTES=$(grep -a "Memory usage per processor" log.lig_np1 | tail -1 | awk '{p
 echo "== soilbin DEM vs LIGGGHTS 3.8 (Debian), same bed, tine at 0.5 m/s, $NSTEPS steps, dt 9.2e-6 s =="
 printf "%-28s %14s\n" "engine" "p-steps/s"
 printf "%-28s %14s\n" "soilbin, 1 thread" "${RATE[s1]}" "soilbin, 2 threads" "${RATE[s2]}" \
+  "soilbin, LIGGGHTS' model, 2 thr" "${RATE[m2]}" \
   "LIGGGHTS, 1 rank" "${RATE[l1]}" "LIGGGHTS, 2 MPI ranks" "${RATE[l2]}"
 echo "soilbin per CPU-second: 1 thread ${CPU[s1]}, 2 threads ${CPU[s2]} (N x steps / process CPU time)"
 echo "1-min load after: $(cut -d' ' -f1 /proc/loadavg)"
@@ -72,8 +80,12 @@ echo "bytes per particle: soilbin ${BYTES} (all per-sphere and per-contact array
 echo "tool force, mean over t = ${TA}-${TB} s (force on the tine, N; draft = -Fx):"
 read -r a b n <<< "$(force_stats force_soilbin_t2.txt 1 3 5 "$TA" "$TB")"
 printf "  %-24s Fx %8s  Fz %8s  (%s samples)\n" "soilbin (2 threads)" "$a" "$b" "$n"
+read -r a b n <<< "$(force_stats force_soilbin_ligmodel_t2.txt 1 3 5 "$TA" "$TB")"
+printf "  %-24s Fx %8s  Fz %8s  (%s samples)\n" "soilbin, LIGGGHTS' model" "$a" "$b" "$n"
 read -r a b n <<< "$(force_stats force_liggghts_np2.txt 2 4 6 "$TA" "$TB")"
 printf "  %-24s Fx %8s  Fz %8s  (%s samples)\n" "LIGGGHTS (2 ranks)" "$a" "$b" "$n"
+echo "  (the paper's EDEM model: constant-torque rolling mu_r F_n R_i, EDEM cohesion area, soil-wall cohesion;"
+echo "   LIGGGHTS' model: epsd rolling capped at mu_r F_n R*, lens area, no soil-wall cohesion: see bench_scene_liggghts_model.yaml)"
 
 if [ "${BULK:-0}" = 1 ]; then
   echo "== bulk density of our own deposited beds (paper: 1402 at 2900 kg/m^3, 1009 at 2000 kg/m^3) =="

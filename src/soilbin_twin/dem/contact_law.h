@@ -30,8 +30,10 @@
 /// CohesionArea::kEdemOriginal: A = 2 pi Rc delta with Rc = 2 R* for particle pairs and
 /// Rc = R for particle-geometry (= 2 pi R delta for equal spheres and for walls; inferred
 /// from the V2 ratios 1/4 and 1/2 of the EDEM help). kEdemV2: A = pi R* delta. kLens: the
-/// geometric overlap-circle area pi a^2 (a^2 = R* delta for the sphere-sphere lens to first
-/// order, 2 R delta - delta^2 for a plane); kLens is LIGGGHTS' sjkr.
+/// geometric area pi a^2 of the circle where the undeformed bodies intersect, LIGGGHTS'
+/// sjkr: a^2 = 2 R* delta - delta^2 / 4 for two spheres (exact for equal radii, first order
+/// in delta otherwise; a^2 = R* delta would be the Hertz contact radius, half of it) and
+/// a^2 = 2 R delta - delta^2 for a sphere on a plane.
 ///
 /// Rolling: RollingModel::kConstantTorque is EDEM's Standard Rolling Friction
 /// (Sakaguchi et al. 1993): tau_i = -mu_r F_spring R_i w_i/|w_i| with R_i the distance from
@@ -111,7 +113,7 @@ inline double cohesionArea(CohesionArea model, double r_star, double delta, bool
       return kPi * r_star * delta;
     case CohesionArea::kLens:
       return geometry ? kPi * std::max(0.0, 2.0 * r_star * delta - delta * delta)
-                      : kPi * r_star * delta;
+                      : (2.0 * kPi * r_star) * delta - (0.25 * kPi) * (delta * delta);  // > 0: delta < 8 R*
   }
   return 0.0;
 }

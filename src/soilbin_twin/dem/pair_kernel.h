@@ -17,6 +17,8 @@
 
 #include <cstdint>
 
+#include "soilbin_twin/dem/contact_law.h"
+
 namespace soilbin_twin::dem::detail {
 
 /// Per material pair constants, computed exactly as contactForce() computes them.
@@ -63,9 +65,17 @@ struct PairKernelArgs {
   int pair = 0;
   const KernelCoef* coef = nullptr; ///< table indexed by cpair
   double dt = 0.0;
-  double cohesion_area_c = 0.0;     ///< A = (c r*) delta: 4 pi (EDEM original) or pi (V2, lens)
+  double cohesion_area_c = 0.0;     ///< A = (c r*) delta - q delta^2: c = 4 pi (EDEM original), pi (V2), 2 pi (lens)
+  double cohesion_area_q = 0.0;     ///< q: pi / 4 for the lens, else 0 (cohesionArea())
   double max_overlap_fraction = 1.0;  ///< blow-up guard (SimulationConfig)
 };
+
+/// Sets the sphere-pair coefficients c, q of cohesionArea(model, r*, delta, false).
+inline void setCohesionArea(CohesionArea model, PairKernelArgs& ka) {
+  constexpr double kPi = 3.14159265358979323846;
+  ka.cohesion_area_c = model == CohesionArea::kEdemOriginal ? 4.0 * kPi : model == CohesionArea::kLens ? 2.0 * kPi : kPi;
+  ka.cohesion_area_q = model == CohesionArea::kLens ? 0.25 * kPi : 0.0;
+}
 
 void pairKernelGeneric(const PairKernelArgs& chunk);  ///< SSE2 (x86-64 baseline) or scalar lanes
 void pairKernelAvx2(const PairKernelArgs& chunk);     ///< only call when the CPU has AVX2

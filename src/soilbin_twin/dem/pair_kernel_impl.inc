@@ -49,7 +49,7 @@ void SOILBIN_PAIR_KERNEL_NAME(const PairKernelArgs& ch) {
   const double* in = ch.in;
   double* out = ch.out;
   const vd zero = splat(0.0), one = splat(1.0), half = splat(0.5);
-  const vd dt = splat(ch.dt), coh_c = splat(ch.cohesion_area_c), maxov = splat(ch.max_overlap_fraction);
+  const vd dt = splat(ch.dt), coh_c = splat(ch.cohesion_area_c), coh_q = splat(ch.cohesion_area_q), maxov = splat(ch.max_overlap_fraction);
   vd k1pr = zero, k2k1 = zero, d0f = zero, mus = zero, sf = zero, df2 = zero, coh = zero;
   auto coefLanes = [&](int c) {
     if (ch.uniform) {
@@ -96,8 +96,8 @@ void SOILBIN_PAIR_KERNEL_NAME(const PairKernelArgs& ch) {
     const vd fs = loading ? f_load : ((zero < f_unload) ? f_unload : zero);
     O(kO0, loading ? delta * d0f : d0);
     const vd vn = (vrx * nx + vry * ny) + vrz * nz;
-    // linear cohesion F = k A, A = (c r*) delta
-    const vd fn = (coh > zero) ? fs - coh * ((coh_c * rstar) * delta) : fs;
+    // linear cohesion F = k A, A = (c r*) delta - q delta^2 (q = 0 leaves the first term exact)
+    const vd fn = (coh > zero) ? fs - coh * ((coh_c * rstar) * delta - coh_q * (delta * delta)) : fs;
     // tangential spring, rotated into the tangent plane, with the Coulomb cap
     const vd vtx = vrx - vn * nx, vty = vry - vn * ny, vtz = vrz - vn * nz;
     vd xx = I(kH1), xy = I(kH2), xz = I(kH3);

@@ -823,7 +823,7 @@ struct Simulation::Impl {
     detail::PairKernelArgs ka;
     ka.coef = kcoef.data();
     ka.dt = dt;
-    ka.cohesion_area_c = cfg.model.cohesion_area == CohesionArea::kEdemOriginal ? 4.0 * kPi : kPi;
+    detail::setCohesionArea(cfg.model.cohesion_area, ka);
     ka.max_overlap_fraction = cfg.max_overlap_fraction;
     const bool any_clump = !clumps.empty();
     const size_t S = ch.cap;

@@ -158,6 +158,21 @@ TEST(Cohesion, AreaModels) {
   EXPECT_NEAR(cohesionArea(CohesionArea::kLens, 0.007, d, true), kPi * (2 * 0.007 * d - d * d), 1e-15);
 }
 
+// The lens area is the circle where the undeformed spheres intersect (LIGGGHTS sjkr):
+// a^2 = (-D+ri-rj)(-D-ri+rj)(-D+ri+rj)(D+ri+rj) / (4 D^2) at centre distance D. Exact for
+// equal spheres; within 0.5 % for a radius ratio of 1.06 (the paper's 6.965-7.35 mm).
+TEST(Cohesion, LensAreaIsTheGeometricIntersectionCircle) {
+  for (const auto& [ri, rj] : {std::pair{0.007, 0.007}, std::pair{0.006965, 0.00735}, std::pair{0.005, 0.01}}) {
+    for (double d : {1e-6, 1e-5, 1e-4, 5e-4}) {
+      const double D = ri + rj - d;
+      const double a2 = (-D + ri - rj) * (-D - ri + rj) * (-D + ri + rj) * (D + ri + rj) / (4 * D * D);
+      const double rs = ri * rj / (ri + rj);
+      const double tol = ri == rj ? 1e-12 : (ri / rj > 0.9 ? 5e-3 : 5e-2);
+      EXPECT_NEAR(cohesionArea(CohesionArea::kLens, rs, d, false) / (kPi * a2), 1.0, tol) << ri << " " << rj << " " << d;
+    }
+  }
+}
+
 TEST(Cohesion, AttractionReducesNormalForce) {
   PairCoefficients c;
   c.k1_per_radius = 5e7;

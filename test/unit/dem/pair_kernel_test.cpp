@@ -25,7 +25,8 @@ struct Pair {
   int p;
 };
 
-void runKernelCase(void (*kernel)(const detail::PairKernelArgs&), const char* name) {
+void runKernelCase(void (*kernel)(const detail::PairKernelArgs&), const char* name,
+                   CohesionArea area = CohesionArea::kEdemOriginal) {
   std::mt19937_64 rng(20261213);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   // two material pairs: one without cohesion, one with (the paper's soil-soil values)
@@ -86,9 +87,11 @@ void runKernelCase(void (*kernel)(const detail::PairKernelArgs&), const char* na
     detail::PairKernelArgs ka;
     ka.n = n; ka.cap = cap; ka.in = in.data(); ka.out = out.data(); ka.cpair = cp.data();
     ka.uniform = uniform != 0; ka.pair = 1; ka.coef = kc.data(); ka.dt = dt;
-    ka.cohesion_area_c = 4.0 * 3.14159265358979323846; ka.max_overlap_fraction = 0.3;
+    detail::setCohesionArea(area, ka);
+    ka.max_overlap_fraction = 0.3;
     kernel(ka);
-    ContactModelOptions opt;  // kTangential, kEdemOriginal, kConstantTorque
+    ContactModelOptions opt;  // kTangential, kConstantTorque
+    opt.cohesion_area = area;
     int slid = 0;
     for (int c = 0; c < n; ++c) {
       const Pair& q = pairs[c];
@@ -127,12 +130,17 @@ void runKernelCase(void (*kernel)(const detail::PairKernelArgs&), const char* na
   }
 }
 
-TEST(PairKernel, BaselineBuildEqualsScalarContactLawBitwise) { runKernelCase(&detail::pairKernelGeneric, "baseline"); }
+TEST(PairKernel, BaselineBuildEqualsScalarContactLawBitwise) {
+  runKernelCase(&detail::pairKernelGeneric, "baseline");
+  runKernelCase(&detail::pairKernelGeneric, "baseline lens", CohesionArea::kLens);
+  runKernelCase(&detail::pairKernelGeneric, "baseline v2", CohesionArea::kEdemV2);
+}
 
 TEST(PairKernel, Avx2BuildEqualsScalarContactLawBitwise) {
 #if defined(__x86_64__) && defined(__GNUC__)
   if (!__builtin_cpu_supports("avx2")) GTEST_SKIP() << "CPU without AVX2";
   runKernelCase(&detail::pairKernelAvx2, "avx2");
+  runKernelCase(&detail::pairKernelAvx2, "avx2 lens", CohesionArea::kLens);
 #else
   GTEST_SKIP() << "not x86-64";
 #endif
