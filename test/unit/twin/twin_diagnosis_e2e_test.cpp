@@ -1,11 +1,15 @@
 // SPDX-License-Identifier: MIT
 // The diagnosis loop end to end on the real DEM twin (tiny bed, about 650 spheres): data
 // made by a truth model = the baseline + one hidden effect on another bed seed; the loop
-// must rank the hidden effect first, add and calibrate it with its parameter recovered,
-// and the errors must fall. Second case: the effect of the worked example
-// (particle_interlocking_effect.cpp, one new file) is listed by the catalog and found by
-// the diagnosis. Negative control: data made by the baseline itself on another bed get no
-// effect added.
+// must rank the hidden effect first, add and calibrate it with its parameter recovered
+// within kParameterTolerance, and the average deviation (the paper's Table 4) must fall by
+// at least half. Second case, the same with another hidden effect: the one of the worked
+// example (particle_interlocking_effect.cpp, one new file), which the catalog must list.
+// Negative control: data made by the baseline itself on another bed: the verdict is "no
+// missing effect", no candidate is significant and none is added.
+// The DEM is deterministic (same binary and thread count: bitwise the same run, with or
+// without cached beds), so these are fixed outcomes, not draws; the note of issue #6 lists
+// the margins of the run that set them.
 // All cases share one memoised twin: the baseline, replicate and fingerprint runs do not
 // depend on the measurement, so they are made once.
 #include <gtest/gtest.h>
@@ -55,6 +59,10 @@ struct SharedTwin {
   }
 };
 
+/// Stated recovery tolerance of a calibrated effect parameter: relative to the truth model's
+/// value. The tiny bed's seed-to-seed noise (the measurement is one bed) limits it.
+constexpr double kParameterTolerance = 0.3;
+
 double metric(const compare::ModelVersion& v, const std::string& name) {
   for (const auto& m : v.metrics)
     if (m.name == name) return m.error;
@@ -86,9 +94,6 @@ const compare::CandidateScore& ranked(const compare::LoopResult& r, const std::s
   throw std::runtime_error(effect + " is not in the ranking");
 }
 
-// What the tiny bed shows and what it does not (README "Diagnosis", issue #6 note): the HP
-// cone's steady-window mean is dominated by bed-to-bed noise here, so the HP error need not
-// fall; the sweep, VP and trajectory errors carry the effect.
 TEST(TwinDiagnosisEndToEnd, HiddenCapillaryCohesionIsFoundAddedAndCalibrated) {
   auto& t = SharedTwin::get();
   const double truth = 150.0;  // surface_tension_n_per_m of the truth model
@@ -100,31 +105,38 @@ TEST(TwinDiagnosisEndToEnd, HiddenCapillaryCohesionIsFoundAddedAndCalibrated) {
   ASSERT_EQ(r.versions.size(), 2u) << "no effect was added";
   ASSERT_TRUE(r.calibration.has_value());
   EXPECT_EQ(r.calibration->candidate.effect, "capillary_cohesion");
-  EXPECT_NEAR(r.calibration->calibration.best_x[0], truth, 0.4 * truth) << "surface tension recovered";
-  EXPECT_LT(metric(r.versions[1], "average_deviation"), metric(r.versions[0], "average_deviation"));
+  EXPECT_NEAR(r.calibration->calibration.best_x[0], truth, kParameterTolerance * truth) << "surface tension recovered";
+  EXPECT_LE(metric(r.versions[1], "average_deviation"), 0.5 * metric(r.versions[0], "average_deviation"));
   EXPECT_LE(metric(r.versions[1], "sweep_force_rel_error"), 0.5 * metric(r.versions[0], "sweep_force_rel_error"));
   EXPECT_LT(metric(r.versions[1], "vertical_cpr_l2"), metric(r.versions[0], "vertical_cpr_l2"));
 }
 
-TEST(TwinDiagnosisEndToEnd, OneFileEffectIsInTheCatalogAndFound) {
+TEST(TwinDiagnosisEndToEnd, OneFileEffectIsInTheCatalogFoundAddedAndCalibrated) {
   bool listed = false;
   for (const auto& r : dem::contactEffectRegistry()) listed |= std::string(r.type) == "particle_interlocking";
   ASSERT_TRUE(listed) << "the example effect file did not register itself";
   auto& t = SharedTwin::get();
-  const auto r = loop(t.run({{"particle_interlocking", {{"friction_increase", 0.3}}}}, 2002), "interlocking");
-  // Interlocking (friction between particles) and soil-tool friction leave nearly the same
-  // fingerprint on the tiny bed: the one-file effect must be significant and tied with the
-  // top candidate, and adding the top candidate must halve the average deviation.
-  const auto& mine = ranked(r, "particle_interlocking");
-  EXPECT_TRUE(mine.significant) << r.diagnosis.attribution.summary;
-  EXPECT_GE(mine.score, 0.9 * r.diagnosis.attribution.ranking.front().score) << r.diagnosis.attribution.summary;
+  const double truth = 0.3;  // friction_increase of the truth model
+  const auto r = loop(t.run({{"particle_interlocking", {{"friction_increase", truth}}}}, 2002), "interlocking");
+  ASSERT_FALSE(r.diagnosis.attribution.ranking.empty());
+  const auto& top = r.diagnosis.attribution.ranking.front();
+  EXPECT_EQ(top.effect, "particle_interlocking") << r.diagnosis.attribution.summary;
+  EXPECT_TRUE(top.significant) << r.diagnosis.attribution.summary;
+  // soil_tool_friction, the sibling effect (friction at the tool instead of between
+  // particles), raises the same tool forces: it must rank below
+  EXPECT_GT(top.score, ranked(r, "soil_tool_friction").score) << r.diagnosis.attribution.summary;
   ASSERT_EQ(r.versions.size(), 2u) << "no effect was added";
+  ASSERT_TRUE(r.calibration.has_value());
+  EXPECT_EQ(r.calibration->candidate.effect, "particle_interlocking");
+  EXPECT_NEAR(r.calibration->calibration.best_x[0], truth, kParameterTolerance * truth) << "friction increase recovered";
   EXPECT_LE(metric(r.versions[1], "average_deviation"), 0.5 * metric(r.versions[0], "average_deviation"));
 }
 
-TEST(TwinDiagnosisEndToEnd, BaselineDataGetNoEffectAdded) {
+TEST(TwinDiagnosisEndToEnd, BaselineDataReportNoMissingEffect) {
   auto& t = SharedTwin::get();
   const auto r = loop(t.run({}, 2003), "negative_control");
+  EXPECT_EQ(r.diagnosis.attribution.verdict, compare::Verdict::kNoMissingEffect) << r.diagnosis.attribution.summary;
+  EXPECT_FALSE(r.diagnosis.attribution.residual_above_noise) << r.diagnosis.attribution.summary;
   for (const auto& c : r.diagnosis.attribution.ranking) EXPECT_FALSE(c.significant) << c.effect << " reported";
   EXPECT_EQ(r.versions.size(), 1u) << "an effect was added to a model that lacks none";
 }
