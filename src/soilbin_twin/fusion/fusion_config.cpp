@@ -46,11 +46,19 @@ std::string biasName(GyroBiasModel m) {
   return "per_rest";
 }
 TiltCorrection parseTilt(const std::string& s) {
-  return s == "none" ? TiltCorrection::kNone : TiltCorrection::kPerRest;
+  if (s == "none") return TiltCorrection::kNone;
+  if (s == "fit") return TiltCorrection::kFit;
+  return TiltCorrection::kPerRest;
 }
 std::string tiltName(TiltCorrection t) {
-  return t == TiltCorrection::kNone ? "none" : "per_rest";
+  switch (t) {
+    case TiltCorrection::kNone: return "none";
+    case TiltCorrection::kPerRest: return "per_rest";
+    case TiltCorrection::kFit: return "fit";
+  }
+  return "per_rest";
 }
+const Range kRangeTiltFitOrder = Range::closed(1.0, 4.0);
 
 }  // namespace
 
@@ -92,6 +100,9 @@ std::vector<std::string> AttitudeConfig::validate() const {
   check(e, "min_bias_rest_s", min_bias_rest_s, kRangePositive);
   check(e, "min_level_rest_s", min_level_rest_s, kRangePositive);
   check(e, "level_time_constant_s", level_time_constant_s, kRangePositive);
+  check(e, "tilt_fit_order", static_cast<double>(tilt_fit_order), kRangeTiltFitOrder);
+  check(e, "long_rest_tilt_std_rad", long_rest_tilt_std_rad, kRangePositive);
+  check(e, "short_rest_tilt_std_rad", short_rest_tilt_std_rad, kRangePositive);
   return e;
 }
 
@@ -183,12 +194,18 @@ FusionConfig FusionConfig::load(const ConfigNode& n) {
     a.gyro_bias = parseBias(
         an.choice("gyro_bias", biasName(a.gyro_bias), {"none", "initial_rest", "per_rest"}));
     a.tilt_correction = parseTilt(
-        an.choice("tilt_correction", tiltName(a.tilt_correction), {"none", "per_rest"}));
+        an.choice("tilt_correction", tiltName(a.tilt_correction), {"none", "per_rest", "fit"}));
     a.min_bias_rest_s = an.number("min_bias_rest_s", a.min_bias_rest_s, kRangePositive);
     a.min_level_rest_s = an.number("min_level_rest_s", a.min_level_rest_s, kRangePositive);
     a.use_magnetometer = an.boolean("use_magnetometer", a.use_magnetometer);
     a.level_time_constant_s =
         an.number("level_time_constant_s", a.level_time_constant_s, kRangePositive);
+    a.tilt_fit_order =
+        static_cast<int>(an.integer("tilt_fit_order", a.tilt_fit_order, kRangeTiltFitOrder));
+    a.long_rest_tilt_std_rad =
+        an.number("long_rest_tilt_std_rad", a.long_rest_tilt_std_rad, kRangePositive);
+    a.short_rest_tilt_std_rad =
+        an.number("short_rest_tilt_std_rad", a.short_rest_tilt_std_rad, kRangePositive);
   }
   if (n.has("smoother")) {
     auto sn = n.child("smoother");

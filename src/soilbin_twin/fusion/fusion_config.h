@@ -81,6 +81,13 @@ enum class GyroBiasModel {
 enum class TiltCorrection {
   kNone,     ///< gyro only after the initial alignment
   kPerRest,  ///< re-level at every rest, spreading the correction linearly over the motion
+  /// One smooth correction for the whole recording: the tilt measured at every rest (against
+  /// the gyro-only attitude) is fitted by a polynomial in time of degree tilt_fit_order, long
+  /// rests (>= min_level_rest_s) with long_rest_tilt_std_rad, shorter ones (a foot's stance,
+  /// whose mean accelerometer carries the foot's roll) with short_rest_tilt_std_rad. Many
+  /// short, noisy rests then refine the drift between two long rests instead of each
+  /// re-levelling the attitude on its own.
+  kFit,
 };
 
 /// Orientation from the gyroscope.
@@ -95,6 +102,16 @@ struct AttitudeConfig {
   /// levelling at 0.2-0.3 s stances leaves a ~1° pitch bias, ~25 mm of height per stride).
   double min_level_rest_s = 0.05;
   double level_time_constant_s = 0.01;  ///< [s], see min_level_rest_s
+  /// TiltCorrection::kFit only: degree of the polynomial in time (1-4) of the tilt
+  /// correction, from the end of the first rest to the start of the last; limited to the
+  /// number of rests minus one (two rests: linear, as kPerRest). 2 models a gyro-bias error
+  /// that changes linearly in time (a warming sensor).
+  int tilt_fit_order = 2;
+  /// TiltCorrection::kFit only: standard deviation of the tilt measured at a rest of at
+  /// least min_level_rest_s [rad] (0.05°: the mean of a still rest) ...
+  double long_rest_tilt_std_rad = 8.726646259971648e-4;
+  /// ... and at a shorter rest [rad] (1°: a foot in stance still rolls).
+  double short_rest_tilt_std_rad = 0.017453292519943295;
   /// Heading from the magnetometer at the calibration rest (off by default: the steel tool
   /// distorts the field). When on, output y points to magnetic north (x east), then
   /// FrameConfig::initial_yaw_rad applies; without valid samples kNoMagneticHeading is set.

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "soilbin_twin/fusion/trajectory_fusion.h"
 
+#include <Eigen/QR>
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -285,8 +287,45 @@ FusionResult TrajectoryFusion::compute(const ComputeOptions& options) const {
   const std::vector<Eigen::Quaterniond> q = integrateGyro(s, bias, q0);
   std::vector<Eigen::Quaterniond> corr(n, Eigen::Quaterniond::Identity());
   const bool level = constrained && config_.attitude.tilt_correction == TiltCorrection::kPerRest;
+  const bool fit = constrained && config_.attitude.tilt_correction == TiltCorrection::kFit;
   res.rest_tilt_rad.assign(rests.size(), 0.0);
-  {
+  if (fit) {
+    // One smooth tilt correction c(u) = sum_j c_j u^j (a rotation vector, horizontal), u the
+    // time from the end of the first rest (0) to the start of the last (1), clamped outside.
+    // Each rest i measures the tilt e_i of the gyro-only attitude from its mean specific force
+    // (at u_i, its middle; 0 and 1 for the first and last); c is the weighted least-squares
+    // fit of the e_i, std long_rest_tilt_std_rad for rests of at least min_level_rest_s and
+    // short_rest_tilt_std_rad for shorter ones. The accelerometer is used only at rests.
+    const auto& ac = config_.attitude;
+    const std::size_t m = rests.size();
+    const double t_a = rests.front().end_s, t_b = rests.back().start_s;
+    auto u_of = [&](double time) {
+      return t_b > t_a ? std::clamp((time - t_a) / (t_b - t_a), 0.0, 1.0) : 0.0;
+    };
+    const int cols = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(ac.tilt_fit_order), m - 1)) + 1;
+    Eigen::MatrixXd A(static_cast<Eigen::Index>(m), cols);
+    Eigen::MatrixXd y(static_cast<Eigen::Index>(m), 2);
+    for (std::size_t i = 0; i < m; ++i) {
+      const Eigen::Vector3d e =
+          rotationVectorFromQuaternion(levelingCorrection(meanWorldAccel(s, q, still, rests[i])));
+      res.rest_tilt_rad[i] = e.norm();
+      const double u = i == 0 ? 0.0 : i + 1 == m ? 1.0 : u_of(0.5 * (rests[i].start_s + rests[i].end_s));
+      const double w = 1.0 / (i == 0 || rests[i].duration() >= ac.min_level_rest_s
+                                  ? ac.long_rest_tilt_std_rad
+                                  : ac.short_rest_tilt_std_rad);
+      const auto r = static_cast<Eigen::Index>(i);
+      for (int j = 0; j < cols; ++j) A(r, j) = w * std::pow(u, j);
+      y(r, 0) = w * e.x();
+      y(r, 1) = w * e.y();
+    }
+    const Eigen::MatrixXd c = A.colPivHouseholderQr().solve(y);  // cols x 2
+    for (std::size_t k = 0; k < n; ++k) {
+      const double u = u_of(s[k].time_s);
+      Eigen::Vector3d r = Eigen::Vector3d::Zero();
+      for (int j = 0; j < cols; ++j) r.head<2>() += std::pow(u, j) * c.row(j).transpose();
+      corr[k] = quaternionFromRotationVector(r);
+    }
+  } else {
     // Rest-only accelerometer correction (as the old x-io scheme: Kp > 0 at rest, Kp = 0 while
     // moving, FUSION.md §1.2). At rest i the tilt left in the corrected attitude, R_i, is
     // measured from the rest's mean specific force; a fraction alpha_i of it is removed,

@@ -72,7 +72,8 @@ struct FusionResult {
   double magnetic_heading_rad = 0.0;
   /// Per rest: tilt between the attitude carried into the rest (gyro plus earlier corrections)
   /// and the rest's mean accelerometer, before this rest corrects it [rad]. With
-  /// TiltCorrection::kNone it is the pure gyro-only tilt drift.
+  /// TiltCorrection::kNone it is the pure gyro-only tilt drift; with TiltCorrection::kFit it is
+  /// the tilt of the gyro-only attitude (the data the fit uses).
   std::vector<double> rest_tilt_rad;
   uint32_t flags = 0;         ///< QualityFlag bits
   InputStats input;           ///< what the input checks found
@@ -109,7 +110,8 @@ struct ComputeOptions {
 ///     is not taken for a rest;
 ///  4. attitude from the gyro only (bias per rest, interpolated through motions); at every
 ///     rest the mean accelerometer re-levels it and the tilt correction is spread linearly
-///     over the preceding motion: the accelerometer is never used while moving;
+///     over the preceding motion (or, with TiltCorrection::kFit, one smooth fit of the tilt
+///     measured at every rest): the accelerometer is never used while moving;
 ///  5. earth-frame acceleration q a - |g| z, smoothed (KinematicSmoother) with zero-velocity
 ///     updates over every rest and the optional known end position.
 ///

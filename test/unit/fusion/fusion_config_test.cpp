@@ -35,6 +35,9 @@ TEST(FusionConfig, ShippedFileLoadsAndEqualsDefaults) {
   EXPECT_EQ(c.attitude.tilt_correction, d.attitude.tilt_correction);
   EXPECT_TRUE(c.frame.initial_position_m.isApprox(d.frame.initial_position_m));
   EXPECT_DOUBLE_EQ(c.attitude.min_level_rest_s, d.attitude.min_level_rest_s);
+  EXPECT_EQ(c.attitude.tilt_fit_order, d.attitude.tilt_fit_order);
+  EXPECT_NEAR(c.attitude.long_rest_tilt_std_rad, d.attitude.long_rest_tilt_std_rad, 1e-12);
+  EXPECT_NEAR(c.attitude.short_rest_tilt_std_rad, d.attitude.short_rest_tilt_std_rad, 1e-12);
   EXPECT_DOUBLE_EQ(c.rest.accel_deviation_threshold_mps2, d.rest.accel_deviation_threshold_mps2);
   EXPECT_DOUBLE_EQ(c.rest.gyro_deviation_threshold_radps, d.rest.gyro_deviation_threshold_radps);
   EXPECT_NEAR(c.rest.max_rest_tilt_rad, d.rest.max_rest_tilt_rad, 1e-10);
@@ -108,6 +111,28 @@ TEST(FusionConfig, InconsistentMarginsAreRefused) {
 TEST(FusionConfig, BadChoiceIsRefused) {
   auto root = core::ConfigNode::loadString("fusion:\n  attitude:\n    gyro_bias: magic\n", "inline");
   EXPECT_THROW(FusionConfig::load(root.child("fusion")), core::ConfigError);
+}
+
+TEST(FusionConfig, TiltFitKeysLoadAndAreChecked) {
+  auto root = core::ConfigNode::loadString(
+      "fusion:\n  attitude:\n    tilt_correction: fit\n    tilt_fit_order: 3\n"
+      "    long_rest_tilt_std_rad: 0.001\n    short_rest_tilt_std_rad: 0.02\n",
+      "inline");
+  const auto c = FusionConfig::load(root.child("fusion"));
+  EXPECT_EQ(c.attitude.tilt_correction, TiltCorrection::kFit);
+  EXPECT_EQ(c.attitude.tilt_fit_order, 3);
+  EXPECT_DOUBLE_EQ(c.attitude.long_rest_tilt_std_rad, 0.001);
+  EXPECT_DOUBLE_EQ(c.attitude.short_rest_tilt_std_rad, 0.02);
+  auto bad = core::ConfigNode::loadString("fusion:\n  attitude:\n    tilt_fit_order: 7\n", "inline");
+  EXPECT_THROW(FusionConfig::load(bad.child("fusion")), core::ConfigError);
+  FusionConfig d;
+  d.attitude.tilt_fit_order = 0;
+  d.attitude.short_rest_tilt_std_rad = 0.0;
+  const auto problems = d.validate();
+  ASSERT_EQ(problems.size(), 2u);
+  EXPECT_NE(problems[0].find("attitude.tilt_fit_order = 0 is not in"), std::string::npos) << problems[0];
+  EXPECT_NE(problems[1].find("attitude.short_rest_tilt_std_rad = 0 is not in"), std::string::npos)
+      << problems[1];
 }
 
 TEST(FusionConfig, ValidateReportsEveryProblem) {

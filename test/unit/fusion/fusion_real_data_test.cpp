@@ -177,15 +177,16 @@ TEST(FusionBroad, ThreeSecondWindowsMedianEndErrorBelow35mmAnd5xBetterThanNaive)
 // Whole recordings through TrajectoryFusion.
 
 /// Detector settings for a foot (x-io short_walk.csv): a foot flat in stance still rolls, so
-/// the gyro and accelerometer thresholds are far laxer than for the buried sensor, stances
-/// (0.2-0.4 s) do not re-level the attitude (see AttitudeConfig::min_level_rest_s), and
-/// calibration uses the whole initial rest.
+/// the gyro and accelerometer thresholds are far laxer than for the buried sensor. The gyro
+/// bias comes from the truly still samples of the long rests (calibration_gyro_threshold_radps
+/// left at its 3 °/s default); the tilt is one smooth fit (TiltCorrection::kFit) through the
+/// two long rests (>= min_level_rest_s, 0.05°) and the 0.2-0.4 s stances (1° each: the foot
+/// rolls at 8-15 °/s during them), instead of re-levelling at each stance.
 FusionConfig walkConfig() {
   FusionConfig c;
   c.input.accel_range_mps2 = 16.0 * testdata::kStandardGravity;  // NGIMU ±16 g
   c.input.gyro_range_radps = 2000.0 * M_PI / 180.0;             // ±2000 °/s
   c.rest.gyro_threshold_radps = 1.2;
-  c.rest.calibration_gyro_threshold_radps = 1.2;
   c.rest.accel_std_threshold_mps2 = 1.5;
   c.rest.accel_magnitude_tolerance_mps2 = 1.5;
   c.rest.window_s = 0.1;
@@ -195,7 +196,7 @@ FusionConfig walkConfig() {
   c.rest.accel_deviation_threshold_mps2 = 100.0;  // no onset trim: a stance is not still
   c.rest.gyro_deviation_threshold_radps = 100.0;
   c.attitude.min_level_rest_s = 1.0;
-  c.attitude.level_time_constant_s = 1000.0;
+  c.attitude.tilt_correction = TiltCorrection::kFit;
   c.max_motion_s = 30.0;
   return c;
 }
@@ -216,27 +217,27 @@ TEST(FusionXioWalk, LoopClosureAndFarBetterThanNaive) {
   EXPECT_TRUE(r.has(kDuplicateStamps));  // 205 repeated rows in the file
   EXPECT_GE(r.rests.size(), 15u);        // 16 strides end in a stance
   EXPECT_NEAR(path, 24.0, 1.5);
-  // Reached: 106.9 mm. The issue asks <= 100 mm (x-io 82 mm with a continuously corrected
-  // AHRS); see FusionXioWalk.DISABLED_LoopClosureBelow100mm. Not reached with the issue's
-  // method (gyro-only attitude while moving, zero velocity at every stance): it leaves about
-  // +10 mm of height per stride. With the gyro bias from the truly still samples
-  // (calibration_gyro_threshold_radps = 3 °/s) the horizontal closure falls to 15 mm but the
-  // vertical one grows to 177 mm; the 107 mm here take the bias over the whole quiet runs,
-  // which include foot motion (13-15.5 s, 34-35.5 s), and that bias partly offsets the height
-  // error. Tried without a robust gain: tilt-error states in the smoother (tilt observed by
-  // the stance zero-velocity updates), re-levelling at foot-flat instants, looser stance
-  // updates or updates on the stillest stance samples only, acceleration-dependent process
-  // noise, a second-order coning term. The x-io scheme re-implemented on this file reaches
-  // 76 mm only with the accelerometer in the attitude while moving (gain 0.5; 130 mm at gain
-  // 1, 339 mm at gain 2), which the issue rules out.
-  EXPECT_LE(closure, 0.115);
+  // Issue #3 asks <= 100 mm (x-io 82 mm with the accelerometer in the attitude while moving).
+  // Reached: 57.3 mm (-12.1, -5.8, +55.7 mm) with TiltCorrection::kFit, degree 2. Before it
+  // (per-rest levelling, no stance levelling, bias over the whole quiet runs with foot motion)
+  // it was 106.9 mm; full levelling at every stance gives +340 mm of height, gyro-only with
+  // the still-sample bias +281 mm, a linear fit (degree 1) 178 mm. The quadratic term is the
+  // tilt of a gyro bias that changes in time: at rest the bias moves by 0.4 °/s over the first
+  // 13 s and is different again at the end. Neighbouring settings (closure in mm):
+  // short_rest_tilt_std 0.25/0.5/2/4° 66.8/59.2/56.8/56.6; long_rest_tilt_std 0.01/0.1/0.2°
+  // 56.6/59.2/66.8; calibration_gyro_threshold 2.5/3.5/4/5 °/s 90.5/39.5/36.5/33.2 (2 °/s:
+  // 141); gyro_threshold 0.9-1.5 rad/s 52-64; margin 0.03/0.05 s 66.9/53.9; accel_std
+  // 1.0-2.0 m/s² 52-69; window 0.08/0.12 s 71.6/53.8. Not robust to the model degree:
+  // 3 gives 123 mm, 4 gives 319 mm (the 15 stance tilts, 1° noise each, cannot carry more
+  // terms). Tried before and failed: tilt-error states in the smoother, re-levelling at
+  // foot-flat instants, looser stance updates or updates on the stillest samples only,
+  // acceleration-dependent process noise, a coning term; here also: a per-stance soft
+  // re-level (1 - exp(-d / tau), tau 0.1-10 s: 187-365 mm), gyro bias from windows of the
+  // rests next to the walk (265-500 mm), a stance lever arm (v = w x r) and body-frame
+  // accelerometer bias, scale or gyro-accelerometer delay fitted to the stance-to-stance
+  // velocity drift (all worse).
+  EXPECT_LE(closure, 0.100);
   EXPECT_GE(naive.displacement().norm(), 5.0 * closure);
-}
-
-TEST(FusionXioWalk, DISABLED_LoopClosureBelow100mm) {
-  const auto samples = testdata::loadXioCsv("xio_gait_tracking/short_walk.csv");
-  const FusionResult r = TrajectoryFusion::fuse(samples, walkConfig());
-  EXPECT_LE(r.displacement().norm(), 0.100);
 }
 
 TEST(FusionBroad, FullEpisodesAreFlaggedLongMotionAndStayFinite) {
