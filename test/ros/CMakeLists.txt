@@ -47,4 +47,11 @@ if(TARGET twin_node)
             $<TARGET_FILE:twin_node> ${CMAKE_BINARY_DIR})
   set_tests_properties(ros.twin_bad_input_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 400
     ENVIRONMENT "ROS_HOME=${CMAKE_BINARY_DIR}/test_ros_home/twin_bad_input_test")
+  # Live replay: the pass played by rosbag on the live topics is replayed after its END event
+  # (twin_live_test.sh).
+  add_test(NAME ros.twin_live_test
+    COMMAND ${_netns} ${CMAKE_CURRENT_SOURCE_DIR}/twin_live_test.sh ${_env} $<TARGET_FILE:twin_rviz_test>
+            $<TARGET_FILE:twin_node> ${CMAKE_BINARY_DIR})
+  set_tests_properties(ros.twin_live_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 800
+    ENVIRONMENT "ROS_HOME=${CMAKE_BINARY_DIR}/test_ros_home/twin_live_test")
 endif()
