@@ -147,7 +147,9 @@ std::vector<compare::Metric> comparisonSoFar(const compare::PassSignals& measure
   };
   compare::PassSignals sim;
   try {
-    if (twin_so_far.x().size() < 2 || !(covered_to_m > covered_from_m)) {
+    // a horizontal pass compares what the cart has covered; a VP pass its finished pushes
+    const bool covered = twin_so_far.x().size() >= 2 && covered_to_m > covered_from_m;
+    if (!covered && twin_so_far.vpPoints().empty()) {
       skip("all: the twin has not covered any of the pass yet");
       return out;
     }
@@ -408,12 +410,13 @@ fusion::FusionResult TwinNode::publishMeasuredPath(const std::string& fusion_con
   return r;
 }
 
-double TwinNode::measuredConeForceMean(double x_from_m, double x_to_m) const {
+double TwinNode::measuredForceMean(const std::vector<core::PassRecord::ForceSample>& gauge, double x_from_m,
+                                  double x_to_m) const {
   const auto& c = measured_.cart;
   double sum = 0.0;
   int n = 0;
   size_t j = 0;
-  for (const auto& f : measured_.hp_cone) {
+  for (const auto& f : gauge) {
     if (!f.valid) continue;
     while (j + 1 < c.size() && c[j + 1].time_s < f.time_s) ++j;
     if (j + 1 >= c.size() || c[j].time_s > f.time_s) continue;
@@ -467,7 +470,8 @@ void TwinNode::run() {
           if (!out_.empty()) {
             const auto run = replay_->record();
             run.save(out_);
-            ROS_INFO("twin: run record %s (%zu rows)", out_.c_str(), run.x().size());
+            ROS_INFO("twin: run record %s (%zu rows, %zu VP points)", out_.c_str(), run.x().size(),
+                     run.vpPoints().size());
           }
           publishSnapshot(true);
           if (live_) return;  // latched topics keep the result; wait for the next pass
@@ -516,11 +520,15 @@ void TwinNode::publishSnapshot(bool final_result) {
   a.header.stamp = stamp;
   a.header.frame_id = "bin";
   a.model_version = 0;
-  if (force_rows_ > 0) {
+  // the horizontal tool's mean force (the VP's comparison is its CPR-depth curve, below)
+  if (force_rows_ > 0 && config_.tool == "hp") {
     const double f_twin = force_sum_n_ / force_rows_;
-    const double f_meas = measuredConeForceMean(x_first_m_, x_now);
+    const double f_meas = measuredForceMean(measured_.hp_cone, x_first_m_, x_now);
     a.metrics.push_back(metric("hp_cone_force_mean", f_meas, f_twin, "N", window));
     a.metrics.push_back(metric("hp_cpr_mean", f_meas / hp_cone_area_m2_, f_twin / hp_cone_area_m2_, "Pa", window));
+  } else if (force_rows_ > 0 && config_.tool == "sweep") {
+    a.metrics.push_back(metric("sweep_force_mean", measuredForceMean(measured_.sweep, x_first_m_, x_now),
+                               force_sum_n_ / force_rows_, "N", window));
   }
   a.metrics.push_back(metric("sensor_displacement", nan, (sensor_now - sensor_start_bin_).norm(), "m", window));
   a.metrics.push_back(metric("bulk_density", nan, replay_->bed().bulk_density_kg_per_m3, "kg/m^3", "bed"));

@@ -114,7 +114,9 @@ class TwinNode {
   void run();
   void publishSnapshot(bool final_result);
   fusion::FusionResult publishMeasuredPath(const std::string& fusion_config);
-  double measuredConeForceMean(double x_from_m, double x_to_m) const;
+  /// Mean of the valid samples of `gauge` taken while the cart was in [x_from_m, x_to_m].
+  double measuredForceMean(const std::vector<core::PassRecord::ForceSample>& gauge, double x_from_m,
+                           double x_to_m) const;
   void prepareComparison(const fusion::FusionResult* fused);
 
   ros::NodeHandle nh_;

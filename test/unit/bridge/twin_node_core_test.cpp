@@ -272,6 +272,41 @@ TEST(TwinNodeCore, ComparisonOnTheCoveredPartOfThePass) {
   EXPECT_EQ(msg.window, rel->window);
 }
 
+// A VP pass has no horizontal rows: its comparison is the CPR-depth curve of the pushes the
+// twin has finished, whatever the cart covered.
+TEST(TwinNodeCore, VerticalPassIsComparedOnItsPushes) {
+  const compare::CompareConfig cfg;
+  compare::PassSignals measured;
+  compare::PassSignals::VpCurve push;
+  push.x_m = 1.25;
+  for (double d = 0.0; d <= 0.5 + 1e-12; d += 0.01) {
+    push.depth_m.push_back(d);
+    push.cpr_pa.push_back(1e4 + 2e5 * d);
+  }
+  measured.vp = {push};
+  std::vector<std::string> skipped;
+  core::TruthRun twin;  // no pass rows yet: nothing to compare
+  EXPECT_TRUE(comparisonSoFar(measured, twin, 0.0, 0.0, cfg, &skipped).empty());
+  core::TruthRun::VpPoint p;
+  p.x_m = 1.25;
+  for (std::size_t i = 0; i < push.depth_m.size(); ++i) {  // twice the measured CPR
+    p.depth_m.push_back(push.depth_m[i]);
+    p.force_n.push_back(2.0 * push.cpr_pa[i] * cfg.vp_cone_area_m2);
+  }
+  twin.addVpPoint(p);
+  skipped.clear();
+  const auto m = comparisonSoFar(measured, twin, 0.0, 0.0, cfg, &skipped);
+  std::string why;
+  for (const auto& s : skipped) why += s + "; ";
+  const auto* corr = find(m, "vertical_cpr_correlation_error");
+  ASSERT_NE(corr, nullptr) << why;
+  EXPECT_NEAR(corr->error, 0.0, 1e-9);  // proportional curves: r = 1
+  const auto* l2 = find(m, "vertical_cpr_l2");
+  ASSERT_NE(l2, nullptr);
+  EXPECT_NEAR(l2->error, 100.0, 1e-6);  // ||2c - c|| / ||c||
+  EXPECT_EQ(find(m, "horizontal_cpr_rel_error"), nullptr);
+}
+
 TEST(TwinNodeCore, ErrorHistoryOfALedger) {
   const auto path = (tempDir() / "ledger.yaml").string();
   fs::remove(path);
