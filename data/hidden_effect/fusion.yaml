@@ -30,15 +30,18 @@ fusion:
     calibration_gyro_threshold_radps: 0.05235987756  # bias and |g| use rest samples below this [rad/s]
   attitude:
     gyro_bias: per_rest             # none | initial_rest | per_rest (mean gyro per rest, linear between)
-    tilt_correction: per_rest       # none | per_rest (re-level at rests, spread linearly over the motion)
+    tilt_correction: per_rest       # none | per_rest (re-level at rests, spread linearly over the motion) | fit
     min_bias_rest_s: 0.5            # a rest gives a bias estimate if at least this long [s], > 0
     min_level_rest_s: 0.05          # a rest this long re-levels fully [s], > 0
     level_time_constant_s: 0.01     # shorter rests remove 1 - exp(-d / this) of their tilt [s], > 0
+    tilt_fit_order: 2               # fit only: degree in time of the one tilt correction, 1-4
+    long_rest_tilt_std_rad: 8.726646259971648e-4   # fit only: tilt std at a rest >= min_level_rest_s (0.05°) [rad], > 0
+    short_rest_tilt_std_rad: 0.017453292519943295  # fit only: tilt std at a shorter rest (1°, a foot's stance) [rad], > 0
     use_magnetometer: false         # heading from the field at the calibration rest (y = magnetic north)
   smoother:
     accel_error_density_mps2_per_sqrt_hz: 0.02  # earth-frame acceleration error, for the reported std, > 0
     zupt_velocity_std_mps: 1.0e-4   # zero-velocity update at rest [m/s], > 0
     end_position_std_m: 1.0e-6      # known end position, when given [m], > 0
   frame:
-    initial_position_m: [1.2603, -0.0048, -0.0497]  # the sensor's buried position in this data set [m]
+    initial_position_m: [1.2604, -0.0090, -0.0530]  # the sensor's buried position in this data set [m]
     initial_yaw_rad: 0.0            # output x = sensor x at start (horizontal) turned by this [rad], [-pi, pi]

@@ -94,19 +94,27 @@ const compare::CandidateScore& ranked(const compare::LoopResult& r, const std::s
   throw std::runtime_error(effect + " is not in the ranking");
 }
 
+/// The criteria for data with a hidden effect `effect`.`parameter` = `truth`: ranked
+/// first and significant, added, its parameter recovered within kParameterTolerance, the
+/// average deviation at least halved.
+void expectFoundAddedRecovered(const compare::LoopResult& r, const std::string& effect, double truth) {
+  ASSERT_FALSE(r.diagnosis.attribution.ranking.empty());
+  const auto& top = r.diagnosis.attribution.ranking.front();
+  EXPECT_EQ(top.effect, effect) << r.diagnosis.attribution.summary;
+  EXPECT_TRUE(top.significant) << r.diagnosis.attribution.summary;
+  ASSERT_EQ(r.versions.size(), 2u) << "no effect was added";
+  ASSERT_TRUE(r.calibration.has_value());
+  EXPECT_EQ(r.calibration->candidate.effect, effect);
+  EXPECT_NEAR(r.calibration->calibration.best_x[0], truth, kParameterTolerance * truth) << effect << " recovered";
+  EXPECT_LE(metric(r.versions[1], "average_deviation"), 0.5 * metric(r.versions[0], "average_deviation"));
+}
+
 TEST(TwinDiagnosisEndToEnd, HiddenCapillaryCohesionIsFoundAddedAndCalibrated) {
   auto& t = SharedTwin::get();
   const double truth = 150.0;  // surface_tension_n_per_m of the truth model
   const auto r = loop(t.run({{"capillary_cohesion", {{"surface_tension_n_per_m", truth}}}}, 2001), "capillary");
-  ASSERT_FALSE(r.diagnosis.attribution.ranking.empty());
-  const auto& top = r.diagnosis.attribution.ranking.front();
-  EXPECT_EQ(top.effect, "capillary_cohesion") << r.diagnosis.attribution.summary;
-  EXPECT_TRUE(top.significant) << r.diagnosis.attribution.summary;
-  ASSERT_EQ(r.versions.size(), 2u) << "no effect was added";
-  ASSERT_TRUE(r.calibration.has_value());
-  EXPECT_EQ(r.calibration->candidate.effect, "capillary_cohesion");
-  EXPECT_NEAR(r.calibration->calibration.best_x[0], truth, kParameterTolerance * truth) << "surface tension recovered";
-  EXPECT_LE(metric(r.versions[1], "average_deviation"), 0.5 * metric(r.versions[0], "average_deviation"));
+  expectFoundAddedRecovered(r, "capillary_cohesion", truth);
+  if (r.versions.size() != 2) return;
   EXPECT_LE(metric(r.versions[1], "sweep_force_rel_error"), 0.5 * metric(r.versions[0], "sweep_force_rel_error"));
   EXPECT_LT(metric(r.versions[1], "vertical_cpr_l2"), metric(r.versions[0], "vertical_cpr_l2"));
 }
@@ -118,18 +126,11 @@ TEST(TwinDiagnosisEndToEnd, OneFileEffectIsInTheCatalogFoundAddedAndCalibrated) 
   auto& t = SharedTwin::get();
   const double truth = 0.3;  // friction_increase of the truth model
   const auto r = loop(t.run({{"particle_interlocking", {{"friction_increase", truth}}}}, 2002), "interlocking");
-  ASSERT_FALSE(r.diagnosis.attribution.ranking.empty());
-  const auto& top = r.diagnosis.attribution.ranking.front();
-  EXPECT_EQ(top.effect, "particle_interlocking") << r.diagnosis.attribution.summary;
-  EXPECT_TRUE(top.significant) << r.diagnosis.attribution.summary;
+  expectFoundAddedRecovered(r, "particle_interlocking", truth);
   // soil_tool_friction, the sibling effect (friction at the tool instead of between
   // particles), raises the same tool forces: it must rank below
-  EXPECT_GT(top.score, ranked(r, "soil_tool_friction").score) << r.diagnosis.attribution.summary;
-  ASSERT_EQ(r.versions.size(), 2u) << "no effect was added";
-  ASSERT_TRUE(r.calibration.has_value());
-  EXPECT_EQ(r.calibration->candidate.effect, "particle_interlocking");
-  EXPECT_NEAR(r.calibration->calibration.best_x[0], truth, kParameterTolerance * truth) << "friction increase recovered";
-  EXPECT_LE(metric(r.versions[1], "average_deviation"), 0.5 * metric(r.versions[0], "average_deviation"));
+  EXPECT_GT(ranked(r, "particle_interlocking").score, ranked(r, "soil_tool_friction").score)
+      << r.diagnosis.attribution.summary;
 }
 
 TEST(TwinDiagnosisEndToEnd, BaselineDataReportNoMissingEffect) {

@@ -1,4 +1,6 @@
 # SPDX-License-Identifier: MIT
+# 0.1 m/s: faster than the quasi-static 0.05 m/s of the small set (README "VP push speed"):
+# the truth model and the twin push alike, so the loop's test does not depend on it.
 twin:
   scene_file: tiny_scene.yaml
   tool: vp
