@@ -808,6 +808,12 @@ struct Simulation::Impl {
     }
   }
 
+  // The chunk's row stride as a compile-time constant when the longest row allows it: the
+  // gather and scatter then address every field at a fixed offset from one pointer (no
+  // stride arithmetic, no spilled field pointers). 160 doubles: 1280 bytes, not a multiple
+  // of 4 KiB / 1 KiB (the fields fall into different L1 sets).
+  static constexpr int kFixedCap = 160;
+
   // Particle pairs of the rows [b, e) through the SIMD kernel, then their geometry
   // contacts. Same operations in the same order as the scalar loop in pairForces(): the
   // kernel evaluates contactForce() per lane (pair_kernel.h), the accumulation below adds
@@ -816,8 +822,20 @@ struct Simulation::Impl {
   // mispredicted branch per row).
   void pairBlockSimd(int b, int e, int tid, Acc* A, Flag& fl, std::vector<GeoRecord>& rec, GeoScratch& scratch,
                      int64_t& touching, int64_t& geo_count) {
+    if (kChunkTarget + max_row + 4 <= kFixedCap)
+      pairBlockSimdT<kFixedCap>(b, e, tid, A, fl, rec, scratch, touching, geo_count);
+    else
+      pairBlockSimdT<0>(b, e, tid, A, fl, rec, scratch, touching, geo_count);
+  }
+  template <int kCap>  // 0: the stride is ch.cap at run time
+  void pairBlockSimdT(int b, int e, int tid, Acc* A, Flag& fl, std::vector<GeoRecord>& rec, GeoScratch& scratch,
+                      int64_t& touching, int64_t& geo_count) {
     PairChunk& ch = chunks[tid];
-    if (ch.cap < kChunkTarget + max_row + 4) ch.reserve(kChunkTarget + max_row + 4);
+    if (kCap > 0) {
+      if (ch.cap != kCap) ch.reserve(kCap);
+    } else if (ch.cap < kChunkTarget + max_row + 4) {
+      ch.reserve(kChunkTarget + max_row + 4);
+    }
     auto& row_f = row_sums[tid];
     if (static_cast<int>(row_f.size()) < kChunkTarget) row_f.resize(kChunkTarget);
     detail::PairKernelArgs ka;
@@ -826,7 +844,7 @@ struct Simulation::Impl {
     detail::setCohesionArea(cfg.model.cohesion_area, ka);
     ka.max_overlap_fraction = cfg.max_overlap_fraction;
     const bool any_clump = !clumps.empty();
-    const size_t S = ch.cap;
+    const size_t S = kCap > 0 ? static_cast<size_t>(kCap) : static_cast<size_t>(ch.cap);
     double* in = ch.in.data();         // shared with the kernel: not restrict
     const double* out = ch.out.data();
     const Eigen::Vector3d* __restrict X = x.data();
@@ -1048,7 +1066,7 @@ struct Simulation::Impl {
       const Cand& c = cand[a];
       double* h = &new_hist[nk * hs];
       histZero(h, hs);
-      for (int s = 0; s < kGeoSlots; ++s)
+      for (int s = 0; s < kGeoSlots && old_key[s] != -1; ++s)  // the used slots come first
         if (old_key[s] == static_cast<int64_t>(c.key)) { histCopy(old_hist + s * hs, h, hs); break; }
       new_key[nk] = static_cast<int64_t>(c.key);
       ++nk;
@@ -1093,7 +1111,13 @@ struct Simulation::Impl {
     int64_t* ok = &gkey[static_cast<size_t>(i) * kGeoSlots];
     double* oh = &ghist[static_cast<size_t>(i) * kGeoSlots * hs];
     if (nk == 0 && ok[0] == -1) return count;  // no geometry contact before or now: nothing to write
-    for (int s = 0; s < kGeoSlots; ++s) {
+    // The slots are always written as [nk keys, then -1 with zero history]: beyond the old
+    // and the new count they already hold -1 and zeros (no stores there: they were up to
+    // 8 cache lines per sphere, mostly misses)
+    int old_n = 0;
+    while (old_n < kGeoSlots && ok[old_n] != -1) ++old_n;
+    const int ns = std::max(nk, old_n);
+    for (int s = 0; s < ns; ++s) {
       ok[s] = s < nk ? new_key[s] : -1;
       if (s < nk) histCopy(new_hist + s * hs, oh + s * hs, hs);
       else histZero(oh + s * hs, hs);
