@@ -10,6 +10,7 @@
 #include <limits>
 #include <numeric>
 #include <sstream>
+#include <type_traits>
 
 #include "soilbin_twin/dem/pair_kernel.h"
 #include "soilbin_twin/dem/time_step.h"
@@ -62,6 +63,7 @@ struct PairChunk {
 struct ChunkRowSum {
   Eigen::Vector3d f = Eigen::Vector3d::Zero(), t = Eigen::Vector3d::Zero();
   double mr = 0.0;
+  double pad_ = 0.0;  // 64 bytes: RowF[i - row0] is a shift, not three address instructions
 };
 
 struct KeyedHistory {
@@ -229,7 +231,10 @@ struct Simulation::Impl {
   // (they move less than skin / 2), keep fg = tg = mrg = 0 and skip geometryOf().
   // Empty (or stale size): every sphere is checked.
   std::vector<uint8_t> geo_near;
-  static constexpr int kChunkTarget = 96;  // list entries (~50 contacts) per kernel call: buffers in L1
+    // list entries (~500 contacts) per kernel call. Measured on the bench (tool case, 1
+  // thread, per CPU-second): 96 -> 192 +4.5%, -> 512 +6% over 96 at the fixed stride,
+  // -> 1024 or 2048 another +3%, 4096 and 8192 slower again (the buffers leave L2).
+  static constexpr int kChunkTarget = 1024;
 
   int n() const { return static_cast<int>(x.size()); }
 
@@ -656,7 +661,7 @@ struct Simulation::Impl {
         max_row = 0;
         for (int i = 0; i < N; ++i) max_row = std::max(max_row, nb_start[i + 1] - nb_start[i]);
       }
-      if (e_rstar.size() != nb_j.size()) entryConstants();
+      if (e_rstar.size() != nb_j.size() || e_pair.size() != nb_j.size()) entryConstants();
     }
 #pragma omp parallel num_threads(nt) reduction(+ : touching, geo_count)
     {
@@ -749,10 +754,12 @@ struct Simulation::Impl {
   // k_t = stiffness_factor K1, c_t = (damping_factor 2) sqrt(m* k_t). Radii and masses
   // only change with a rebuild, so they are computed once per rebuild.
   std::vector<double> e_rstar, e_ct;
+  std::vector<int32_t> e_pair;  // material-pair index mat_i * nm + mat_j
   void entryConstants() {
     const int64_t M = static_cast<int64_t>(nb_j.size());
     e_rstar.resize(M);
     e_ct.resize(M);
+    e_pair.resize(M);
 #pragma omp parallel for num_threads(nt) schedule(static)
     for (int64_t k = 0; k < M; ++k) {
       const int i = nb_i[k], j = nb_j[k];
@@ -764,6 +771,7 @@ struct Simulation::Impl {
       const double kt = c.stiffness_factor * k1;
       e_rstar[k] = r_star;
       e_ct[k] = c.damping2 * std::sqrt(m_star * kt);
+      e_pair[k] = mat[i] * nm + mat[j];
     }
   }
 
@@ -808,11 +816,11 @@ struct Simulation::Impl {
     }
   }
 
-  // The chunk's row stride as a compile-time constant when the longest row allows it: the
-  // gather and scatter then address every field at a fixed offset from one pointer (no
-  // stride arithmetic, no spilled field pointers). 160 doubles: 1280 bytes, not a multiple
-  // of 4 KiB / 1 KiB (the fields fall into different L1 sets).
-  static constexpr int kFixedCap = 160;
+  // The chunk's row stride as a compile-time constant when the longest row allows it
+  // (max_row <= 64): the gather and scatter then address every field at a fixed offset
+  // from one pointer (no stride arithmetic, no spilled field pointers). 1092 doubles:
+  // 8736 bytes, 544 modulo 4 KiB (no two of the 28 fields 4K-alias).
+  static constexpr int kFixedCap = kChunkTarget + 68;
 
   // Particle pairs of the rows [b, e) through the SIMD kernel, then their geometry
   // contacts. Same operations in the same order as the scalar loop in pairForces(): the
@@ -853,7 +861,7 @@ struct Simulation::Impl {
     const double* __restrict R = r.data();
     const double* __restrict ERs = e_rstar.data();
     const double* __restrict ECt = e_ct.data();
-    const int32_t* __restrict Mat = mat.data();
+    const int32_t* __restrict EPair = e_pair.data();
     const int32_t* __restrict Body = body.data();
     const int32_t* __restrict NbS = nb_start.data();
     const int32_t* __restrict NbI = nb_i.data();
@@ -872,7 +880,8 @@ struct Simulation::Impl {
       // rows [row0, row): at most kChunkTarget rows, about kChunkTarget entries
       const int row0 = row;
       const int k0 = NbS[row0];
-      while (row < e && row - row0 < kChunkTarget && NbS[row] - k0 < kChunkTarget) ++row;
+      // (the first row r with NbS[r] - k0 >= kChunkTarget, NbS is sorted: a binary search)
+      row = static_cast<int>(std::lower_bound(NbS + row0, NbS + std::min(e, row0 + kChunkTarget), k0 + kChunkTarget) - NbS);
       const int k1 = NbS[row];
       // pass A: separation test, touching pairs compacted without a branch (slot n is
       // written always and kept only if touching); separated ones lose their history
@@ -894,8 +903,9 @@ struct Simulation::Impl {
         n += apart ? 0 : 1;
       }
       // pass B: the rest of each touching pair's input
-      ch.uniform = true;
-      ch.pair = n > 0 ? Mat[Ci[0]] * nm + Mat[Cj[0]] : 0;
+      // locals, not ch.uniform / ch.pair: the int stores to Cp could alias those
+      const int pair0 = n > 0 ? EPair[Ck[0]] : 0;
+      bool uniform = true;
       for (int c = 0; c < n; ++c) {
         const int i = Ci[c], j = Cj[c];
         double* col = in + c;
@@ -907,9 +917,9 @@ struct Simulation::Impl {
         col[detail::kWjx * S] = W[j].x(); col[detail::kWjy * S] = W[j].y(); col[detail::kWjz * S] = W[j].z();
         const double* h = H + static_cast<size_t>(Ck[c]) * 4;
         col[detail::kH0 * S] = h[0]; col[detail::kH1 * S] = h[1]; col[detail::kH2 * S] = h[2]; col[detail::kH3 * S] = h[3];
-        const int p = Mat[i] * nm + Mat[j];
+        const int p = EPair[Ck[c]];  // Mat[i] * nm + Mat[j]
         Cp[c] = p;
-        ch.uniform = ch.uniform && p == ch.pair;
+        uniform = uniform && p == pair0;
       }
       if (n > 0) {
         for (int c = n; c < ((n + 3) & ~3); ++c) {  // padding lanes: copies of the last contact
@@ -921,15 +931,20 @@ struct Simulation::Impl {
         ka.in = in;
         ka.out = ch.out.data();
         ka.cpair = Cp;
-        ka.uniform = ch.uniform;
-        ka.pair = ch.pair;
+        ch.uniform = uniform;
+        ch.pair = pair0;
+        ka.uniform = uniform;
+        ka.pair = pair0;
         detail::pairKernel(ka);
         // accumulate in list order, exactly as the scalar loop: the sums of row i over
         // its own entries (Fi = 0 + F1 + F2 ...) go to RowF[i - row0]; the partners' sums
         // A[j] -= F directly. A[i] += Fi for every row at the end (adding +0 to a row
         // without contacts changes nothing: A never holds -0).
         std::fill(RowF, RowF + (row - row0), ChunkRowSum{});
-        const double uniform_mu_r = ch.uniform ? kcoef[ch.pair].mu_r : -1.0;
+        const double uniform_mu_r = uniform ? kcoef[pair0].mu_r : -1.0;
+        // one copy of the loop without the clump-arm code (no clumps: the common case)
+        auto scatter = [&](auto clump_tag) {
+        constexpr bool kClump = decltype(clump_tag)::value;
         double fix = 0.0, fiy = 0.0, fiz = 0.0, tix = 0.0, tiy = 0.0, tiz = 0.0, mi = 0.0;  // Fi, Ti, Mi
         int prev = -1;
         for (int c = 0; c < n; ++c) {
@@ -947,8 +962,9 @@ struct Simulation::Impl {
           double roll_i = 0.0, roll_j = 0.0;
           const double mu_r = uniform_mu_r >= 0.0 ? uniform_mu_r : kcoef[Cp[c]].mu_r;
           if (rolling && mu_r > 0.0) {
-            double arm_i = R[i] - 0.5 * delta, arm_j = R[j] - 0.5 * delta;
-            if (any_clump && (Body[i] >= 0 || Body[j] >= 0)) {  // clump elements: arm to the clump's centre of mass
+            const double ri = in[detail::kRi * S + c], rj = in[detail::kRj * S + c];  // R[i], R[j]
+            double arm_i = ri - 0.5 * delta, arm_j = rj - 0.5 * delta;
+            if (kClump && (Body[i] >= 0 || Body[j] >= 0)) {  // clump elements: arm to the clump's centre of mass
               const Eigen::Vector3d d(in[detail::kDx * S + c], in[detail::kDy * S + c], in[detail::kDz * S + c]);
               const double dist = std::sqrt(in[detail::kD2 * S + c]);
               const Eigen::Vector3d nrm = dist > 0.0 ? Eigen::Vector3d(d / dist) : Eigen::Vector3d::UnitZ();
@@ -973,6 +989,9 @@ struct Simulation::Impl {
           aj_acc.mr += roll_j;
           Tch[k] = 1;
         }
+        };
+        if (any_clump) scatter(std::true_type{});
+        else scatter(std::false_type{});
         touching += n;
         for (int i = row0; i < row; ++i) {
           const ChunkRowSum& rs = RowF[i - row0];
@@ -1204,6 +1223,8 @@ struct Simulation::Impl {
     const double* __restrict IM = inv_m.data();
     const double* __restrict II = inv_i.data();
     const int32_t* __restrict Body = body.data();
+    // one accumulator covering every sphere (1 thread): no per-sphere range loop
+    const bool one_full = na == 1 && lo_a[0] <= 0 && hi_a[0] >= N;
 #pragma omp parallel num_threads(nt) reduction(max : md2)
     {
       Flag& fl = flags[omp_get_thread_num()];
@@ -1211,12 +1232,19 @@ struct Simulation::Impl {
       for (int i = 0; i < N; ++i) {
         Eigen::Vector3d F = FG[i], T = TG[i];
         double Mr = MRG[i];
-        for (int a = 0; a < na; ++a) {  // fixed thread order: deterministic for a given thread count
-          if (i < lo_a[a] || i >= hi_a[a]) continue;  // +0 there
-          const Acc& q = acc_p[a][i];
+        if (one_full) {
+          const Acc& q = acc_p[0][i];
           F += q.f;
           T += q.t;
           Mr += q.mr;
+        } else {
+          for (int a = 0; a < na; ++a) {  // fixed thread order: deterministic for a given thread count
+            if (i < lo_a[a] || i >= hi_a[a]) continue;  // +0 there
+            const Acc& q = acc_p[a][i];
+            F += q.f;
+            T += q.t;
+            Mr += q.mr;
+          }
         }
         if (Body[i] >= 0) {
           f[i] = F; t[i] = T; mr[i] = Mr;
@@ -1233,7 +1261,11 @@ struct Simulation::Impl {
         W[i] = wi;
         X[i] = xi;
         const double v2 = vi.squaredNorm();
-        if (!xi.allFinite() || !std::isfinite(v2) || !wi.allFinite()) fl.set(i, kNonFinite, v2);
+        // x * 0 is NaN exactly when x is infinite or NaN: one test for "xi, v2 or wi is not
+        // finite" (the same condition as the allFinite() / isfinite() chain)
+        const double z = ((xi.x() * 0.0 + xi.y() * 0.0) + (xi.z() * 0.0 + v2 * 0.0)) +
+                         ((wi.x() * 0.0 + wi.y() * 0.0) + wi.z() * 0.0);
+        if (z != z) fl.set(i, kNonFinite, v2);
         else if (v2 > vmax2) fl.set(i, kSpeed, std::sqrt(v2));
         md2 = std::max(md2, (xi - XB[i]).squaredNorm());
       }
@@ -1578,7 +1610,7 @@ double Simulation::bytesPerSphere() const {
   double s = b(I.x) + b(I.v) + b(I.w) + b(I.x_build) + b(I.fg) + b(I.tg) + b(I.f) + b(I.t) + b(I.r) + b(I.m) +
              b(I.inv_m) + b(I.inv_i) + b(I.mrg) + b(I.mr) + b(I.id) + b(I.mat) + b(I.body) + b(I.idx_of_id) +
              b(I.fresh) + b(I.gkey) + b(I.ghist) + b(I.nb_i) + b(I.nb_j) + b(I.nb_start) +
-             b(I.hist) + b(I.touched) + b(I.geo_start) + b(I.geo_tri) + b(I.geo_near) + b(I.e_rstar) + b(I.e_ct);
+             b(I.hist) + b(I.touched) + b(I.geo_start) + b(I.geo_tri) + b(I.geo_near) + b(I.e_rstar) + b(I.e_ct) + b(I.e_pair);
   for (const auto& a : I.acc) s += b(a);
   for (const auto& c : I.chunks) s += static_cast<double>(c.bytes());
   for (const auto& c : I.row_sums) s += b(c);
