@@ -77,6 +77,10 @@ inline void setCohesionArea(CohesionArea model, PairKernelArgs& ka) {
   ka.cohesion_area_q = model == CohesionArea::kLens ? 0.25 * kPi : 0.0;
 }
 
+/// The row stride the engine's chunks use (Simulation: 1024 list entries + the longest
+/// row); the kernels have a copy of their loop with this stride as a constant.
+constexpr int kPairChunkStride = 1092;
+
 void pairKernelGeneric(const PairKernelArgs& chunk);  ///< SSE2 (x86-64 baseline) or scalar lanes
 void pairKernelAvx2(const PairKernelArgs& chunk);     ///< only call when the CPU has AVX2
 /// The fastest variant this CPU runs.

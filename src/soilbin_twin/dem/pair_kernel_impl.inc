@@ -42,10 +42,11 @@ inline vd vsqrt(vd a) {
 #endif
 }
 
-}  // namespace
-
-void SOILBIN_PAIR_KERNEL_NAME(const PairKernelArgs& ch) {
-  const int S = ch.cap;
+// The body, with the row stride a compile-time constant (kS > 0: every field at a fixed
+// offset, no stride arithmetic or spilled field pointers) or ch.cap at run time (kS = 0).
+template <int kS>
+void kernelBody(const PairKernelArgs& ch) {
+  const int S = kS > 0 ? kS : ch.cap;
   const double* in = ch.in;
   double* out = ch.out;
   const vd zero = splat(0.0), one = splat(1.0), half = splat(0.5);
@@ -137,6 +138,13 @@ void SOILBIN_PAIR_KERNEL_NAME(const PairKernelArgs& ch) {
     const vd rmin = (rj < ri) ? rj : ri;
     O(kOverlapFlag, ((delta > maxov * rmin) | (d2 > zero ? vm{0, 0, 0, 0} : vm{-1, -1, -1, -1})) ? one : zero);
   }
+}
+
+}  // namespace
+
+void SOILBIN_PAIR_KERNEL_NAME(const PairKernelArgs& ch) {
+  if (ch.cap == kPairChunkStride) kernelBody<kPairChunkStride>(ch);
+  else kernelBody<0>(ch);
 }
 
 }  // namespace soilbin_twin::dem::detail

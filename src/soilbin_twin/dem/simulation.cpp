@@ -820,7 +820,8 @@ struct Simulation::Impl {
   // (max_row <= 64): the gather and scatter then address every field at a fixed offset
   // from one pointer (no stride arithmetic, no spilled field pointers). 1092 doubles:
   // 8736 bytes, 544 modulo 4 KiB (no two of the 28 fields 4K-alias).
-  static constexpr int kFixedCap = kChunkTarget + 68;
+  static constexpr int kFixedCap = detail::kPairChunkStride;  // kChunkTarget + 68
+  static_assert(kFixedCap > kChunkTarget + 4 && kFixedCap % 4 == 0, "chunk stride");
 
   // Particle pairs of the rows [b, e) through the SIMD kernel, then their geometry
   // contacts. Same operations in the same order as the scalar loop in pairForces(): the
