@@ -42,11 +42,9 @@ struct Acc {
 /// Buffers of one chunk of touching particle pairs (pair_kernel.h): structure of arrays
 /// with row stride `cap`, in[f * cap + c] = input field f of contact c.
 struct PairChunk {
-  int n = 0, cap = 0;
+  int cap = 0;
   std::vector<double> in, out;
   std::vector<int32_t> ci, cj, ck, cpair;  // i, j, list entry, material-pair index
-  bool uniform = true;
-  int pair = 0;
   void reserve(int capacity) {
     cap = (capacity + 3) & ~3;
     in.assign(static_cast<size_t>(detail::kInFields) * cap, 0.0);
@@ -231,7 +229,7 @@ struct Simulation::Impl {
   // (they move less than skin / 2), keep fg = tg = mrg = 0 and skip geometryOf().
   // Empty (or stale size): every sphere is checked.
   std::vector<uint8_t> geo_near;
-    // list entries (~500 contacts) per kernel call. Measured on the bench (tool case, 1
+  // list entries (~500 contacts) per kernel call. Measured on the bench (tool case, 1
   // thread, per CPU-second): 96 -> 192 +4.5%, -> 512 +6% over 96 at the fixed stride,
   // -> 1024 or 2048 another +3%, 4096 and 8192 slower again (the buffers leave L2).
   static constexpr int kChunkTarget = 1024;
@@ -904,7 +902,7 @@ struct Simulation::Impl {
         n += apart ? 0 : 1;
       }
       // pass B: the rest of each touching pair's input
-      // locals, not ch.uniform / ch.pair: the int stores to Cp could alias those
+      // locals: the int stores to Cp could alias members
       const int pair0 = n > 0 ? EPair[Ck[0]] : 0;
       bool uniform = true;
       for (int c = 0; c < n; ++c) {
@@ -932,8 +930,6 @@ struct Simulation::Impl {
         ka.in = in;
         ka.out = ch.out.data();
         ka.cpair = Cp;
-        ch.uniform = uniform;
-        ch.pair = pair0;
         ka.uniform = uniform;
         ka.pair = pair0;
         detail::pairKernel(ka);
@@ -945,51 +941,51 @@ struct Simulation::Impl {
         const double uniform_mu_r = uniform ? kcoef[pair0].mu_r : -1.0;
         // one copy of the loop without the clump-arm code (no clumps: the common case)
         auto scatter = [&](auto clump_tag) {
-        constexpr bool kClump = decltype(clump_tag)::value;
-        double fix = 0.0, fiy = 0.0, fiz = 0.0, tix = 0.0, tiy = 0.0, tiz = 0.0, mi = 0.0;  // Fi, Ti, Mi
-        int prev = -1;
-        for (int c = 0; c < n; ++c) {
-          const int i = Ci[c], j = Cj[c], k = Ck[c];
-          const bool first = i != prev;
-          prev = i;
-          double* h = H + static_cast<size_t>(k) * 4;
-          h[0] = out[detail::kO0 * S + c]; h[1] = out[detail::kO1 * S + c];
-          h[2] = out[detail::kO2 * S + c]; h[3] = out[detail::kO3 * S + c];
-          const double delta = out[detail::kDelta * S + c], fs = out[detail::kFs * S + c];
-          if (out[detail::kOverlapFlag * S + c] != 0.0) fl.set(i, kOverlap, delta);
-          const Eigen::Vector3d F(out[detail::kFx * S + c], out[detail::kFy * S + c], out[detail::kFz * S + c]);
-          const Eigen::Vector3d tI(out[detail::kTix * S + c], out[detail::kTiy * S + c], out[detail::kTiz * S + c]);
-          const Eigen::Vector3d tJ(out[detail::kTjx * S + c], out[detail::kTjy * S + c], out[detail::kTjz * S + c]);
-          double roll_i = 0.0, roll_j = 0.0;
-          const double mu_r = uniform_mu_r >= 0.0 ? uniform_mu_r : kcoef[Cp[c]].mu_r;
-          if (rolling && mu_r > 0.0) {
-            const double ri = in[detail::kRi * S + c], rj = in[detail::kRj * S + c];  // R[i], R[j]
-            double arm_i = ri - 0.5 * delta, arm_j = rj - 0.5 * delta;
-            if (kClump && (Body[i] >= 0 || Body[j] >= 0)) {  // clump elements: arm to the clump's centre of mass
-              const Eigen::Vector3d d(in[detail::kDx * S + c], in[detail::kDy * S + c], in[detail::kDz * S + c]);
-              const double dist = std::sqrt(in[detail::kD2 * S + c]);
-              const Eigen::Vector3d nrm = dist > 0.0 ? Eigen::Vector3d(d / dist) : Eigen::Vector3d::UnitZ();
-              const Eigen::Vector3d point = X[i] + (-(R[i] - 0.5 * delta) * nrm);
-              arm_i = armTo(i, point, arm_i);
-              arm_j = armTo(j, point, arm_j);
+          constexpr bool kClump = decltype(clump_tag)::value;
+          double fix = 0.0, fiy = 0.0, fiz = 0.0, tix = 0.0, tiy = 0.0, tiz = 0.0, mi = 0.0;  // Fi, Ti, Mi
+          int prev = -1;
+          for (int c = 0; c < n; ++c) {
+            const int i = Ci[c], j = Cj[c], k = Ck[c];
+            const bool first = i != prev;
+            prev = i;
+            double* h = H + static_cast<size_t>(k) * 4;
+            h[0] = out[detail::kO0 * S + c]; h[1] = out[detail::kO1 * S + c];
+            h[2] = out[detail::kO2 * S + c]; h[3] = out[detail::kO3 * S + c];
+            const double delta = out[detail::kDelta * S + c], fs = out[detail::kFs * S + c];
+            if (out[detail::kOverlapFlag * S + c] != 0.0) fl.set(i, kOverlap, delta);
+            const Eigen::Vector3d F(out[detail::kFx * S + c], out[detail::kFy * S + c], out[detail::kFz * S + c]);
+            const Eigen::Vector3d tI(out[detail::kTix * S + c], out[detail::kTiy * S + c], out[detail::kTiz * S + c]);
+            const Eigen::Vector3d tJ(out[detail::kTjx * S + c], out[detail::kTjy * S + c], out[detail::kTjz * S + c]);
+            double roll_i = 0.0, roll_j = 0.0;
+            const double mu_r = uniform_mu_r >= 0.0 ? uniform_mu_r : kcoef[Cp[c]].mu_r;
+            if (rolling && mu_r > 0.0) {
+              const double ri = in[detail::kRi * S + c], rj = in[detail::kRj * S + c];  // R[i], R[j]
+              double arm_i = ri - 0.5 * delta, arm_j = rj - 0.5 * delta;
+              if (kClump && (Body[i] >= 0 || Body[j] >= 0)) {  // clump elements: arm to the clump's centre of mass
+                const Eigen::Vector3d d(in[detail::kDx * S + c], in[detail::kDy * S + c], in[detail::kDz * S + c]);
+                const double dist = std::sqrt(in[detail::kD2 * S + c]);
+                const Eigen::Vector3d nrm = dist > 0.0 ? Eigen::Vector3d(d / dist) : Eigen::Vector3d::UnitZ();
+                const Eigen::Vector3d point = X[i] + (-(R[i] - 0.5 * delta) * nrm);
+                arm_i = armTo(i, point, arm_i);
+                arm_j = armTo(j, point, arm_j);
+              }
+              roll_i = mu_r * fs * arm_i;
+              roll_j = mu_r * fs * arm_j;
             }
-            roll_i = mu_r * fs * arm_i;
-            roll_j = mu_r * fs * arm_j;
+            // Fi = 0 + F1 + F2 ... per row, as scalars (selects, no branch, no stack round trip)
+            fix = (first ? 0.0 : fix) + F.x(); fiy = (first ? 0.0 : fiy) + F.y(); fiz = (first ? 0.0 : fiz) + F.z();
+            tix = (first ? 0.0 : tix) + tI.x(); tiy = (first ? 0.0 : tiy) + tI.y(); tiz = (first ? 0.0 : tiz) + tI.z();
+            mi = (first ? 0.0 : mi) + roll_i;
+            ChunkRowSum& rs = RowF[i - row0];
+            rs.f = Eigen::Vector3d(fix, fiy, fiz);
+            rs.t = Eigen::Vector3d(tix, tiy, tiz);
+            rs.mr = mi;
+            Acc& aj_acc = A[j];
+            aj_acc.f -= F;
+            aj_acc.t -= tJ;
+            aj_acc.mr += roll_j;
+            Tch[k] = 1;
           }
-          // Fi = 0 + F1 + F2 ... per row, as scalars (selects, no branch, no stack round trip)
-          fix = (first ? 0.0 : fix) + F.x(); fiy = (first ? 0.0 : fiy) + F.y(); fiz = (first ? 0.0 : fiz) + F.z();
-          tix = (first ? 0.0 : tix) + tI.x(); tiy = (first ? 0.0 : tiy) + tI.y(); tiz = (first ? 0.0 : tiz) + tI.z();
-          mi = (first ? 0.0 : mi) + roll_i;
-          ChunkRowSum& rs = RowF[i - row0];
-          rs.f = Eigen::Vector3d(fix, fiy, fiz);
-          rs.t = Eigen::Vector3d(tix, tiy, tiz);
-          rs.mr = mi;
-          Acc& aj_acc = A[j];
-          aj_acc.f -= F;
-          aj_acc.t -= tJ;
-          aj_acc.mr += roll_j;
-          Tch[k] = 1;
-        }
         };
         if (any_clump) scatter(std::true_type{});
         else scatter(std::false_type{});
