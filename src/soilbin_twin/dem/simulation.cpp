@@ -216,7 +216,8 @@ struct Simulation::Impl {
   std::vector<KeyedHistory> pending;
   std::vector<int32_t> geo_start, geo_tri;
   std::vector<std::vector<GeoRecord>> records;  // per thread
-  std::vector<Flag> flags;                      // per thread
+  std::vector<Flag> flags;                      // per thread: the pair phase's
+  std::vector<Flag> iflags;                     // per thread: the integration's
   // SIMD pair path (pair_kernel.h): per material pair constants, one chunk buffer per
   // thread, and whether the contact options are the ones the kernel implements
   std::vector<detail::KernelCoef> kcoef;
@@ -646,36 +647,72 @@ struct Simulation::Impl {
     return body[i] >= 0 ? (point - clumps[body[i]].x).norm() : fallback;
   }
 
-  void pairForces() {  // needs geometryOf (below) for the wall and mesh contacts
+  // Pair and geometry contacts: pairSetup() before the threads start, pairPhase() by
+  // every thread of the team, the counters after. The steps without effects run the pair
+  // phase and the integration in one parallel region (forcesAndIntegration()).
+  void pairForces() {
+    pairSetup();
+    int64_t touching = 0, geo_count = 0;
+#pragma omp parallel num_threads(nt) reduction(+ : touching, geo_count)
+    pairPhase(touching, geo_count);
+    stats.touching_pairs = touching;
+    stats.geometry_contacts = geo_count;
+  }
+
+  void pairSetup() {  // shared inputs of the pair phase
     const int N = n();
-    const auto& opt = cfg.model;
-    const double maxov = cfg.max_overlap_fraction;
-    int64_t touching = 0;
     for (auto& a : acc) a.resize(N);
     for (auto& rc : records) rc.clear();
-    int64_t geo_count = 0;
-    if (simd_pairs) {  // shared inputs of pairBlockSimd, before the threads start
+    if (simd_pairs) {
       if (max_row < 0) {
         max_row = 0;
         for (int i = 0; i < N; ++i) max_row = std::max(max_row, nb_start[i + 1] - nb_start[i]);
       }
       if (e_rstar.size() != nb_j.size() || e_pair.size() != nb_j.size()) entryConstants();
+      usePartition(nt);  // the team size asked for; pairPhase() redoes it if the team differs
     }
-#pragma omp parallel num_threads(nt) reduction(+ : touching, geo_count)
+  }
+
+  void usePartition(int T) {
+    acc_used = T;
+    makePartition(T);
+    acc_ptr.resize(T);
+    for (int a = 0; a < T; ++a) acc_ptr[a] = acc[a].data();
+  }
+
+  // One thread's share of the pair phase (inside a parallel region; needs geometryOf,
+  // below, for the wall and mesh contacts). Callers that read the accumulators of other
+  // threads next put a barrier after it. With md2 (forcesAndIntegration()), the SIMD path
+  // also integrates the spheres of its rows that no other thread's accumulator covers,
+  // chunk by chunk while their data are in cache, and returns the end of the rows
+  // [part[tid], end) left to integrate after the barrier; -1: nothing integrated.
+  int pairPhase(int64_t& touching, int64_t& geo_count, double* md2 = nullptr) {
+    const int N = n();
+    const auto& opt = cfg.model;
+    const double maxov = cfg.max_overlap_fraction;
     {
       const int tid = omp_get_thread_num();
       Flag& fl = flags[tid];
       auto& rec = records[tid];
       GeoScratch scratch;
       Acc* A = acc[tid].data();
+      if (!simd_pairs || omp_get_num_threads() != nt) {  // (the same in every thread)
 #pragma omp single
-      {
-        acc_used = omp_get_num_threads();
-        makePartition(acc_used);
+        usePartition(omp_get_num_threads());
       }  // (barrier)
       std::fill(A + acc_lo[tid], A + acc_hi[tid], Acc{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0.0});
       if (simd_pairs) {
-        pairBlockSimd(part[tid], part[tid + 1], tid, A, fl, rec, scratch, touching, geo_count);
+        OnTheFlyIntegration otf;
+        if (md2) {
+          otf.in = integrationInputs();
+          otf.from = part[tid];
+          for (int t = 0; t < tid; ++t) otf.from = std::max(otf.from, acc_hi[t]);
+          otf.from = std::min(otf.from, part[tid + 1]);
+          otf.fl = &iflags[tid];
+          otf.md2 = md2;
+        }
+        pairBlockSimd(part[tid], part[tid + 1], tid, A, fl, rec, scratch, touching, geo_count, md2 ? &otf : nullptr);
+        return md2 ? otf.from : -1;
       } else
 #pragma omp for schedule(static)
       for (int i = 0; i < N; ++i) {
@@ -729,8 +766,7 @@ struct Simulation::Impl {
         geo_count += geometryOf(i, fl, rec, scratch);
       }
     }
-    stats.touching_pairs = touching;
-    stats.geometry_contacts = geo_count;
+    return -1;
   }
 
   struct Cand {
@@ -821,6 +857,22 @@ struct Simulation::Impl {
   static constexpr int kFixedCap = detail::kPairChunkStride;  // kChunkTarget + 68
   static_assert(kFixedCap > kChunkTarget + 4 && kFixedCap % 4 == 0, "chunk stride");
 
+  // Constants of the integration (integrationInputs(), integrateRange()).
+  struct IntegrationInputs {
+    double h, vmax2;
+    Eigen::Vector3d grav;
+    int na, n;
+    bool one_full;  // one accumulator covering every sphere (1 thread): no per-sphere range loop
+  };
+  // Rows [from, e) of a block whose spheres no other thread's accumulator covers are
+  // integrated after their chunk: later rows read only partners j > row, so nothing reads
+  // these spheres again in this step.
+  struct OnTheFlyIntegration {
+    IntegrationInputs in;
+    int from = 0;
+    Flag* fl = nullptr;
+    double* md2 = nullptr;
+  };
   // Particle pairs of the rows [b, e) through the SIMD kernel, then their geometry
   // contacts. Same operations in the same order as the scalar loop in pairForces(): the
   // kernel evaluates contactForce() per lane (pair_kernel.h), the accumulation below adds
@@ -828,15 +880,15 @@ struct Simulation::Impl {
   // runs flat over entries or contacts, without a per-row inner loop (its exit is a
   // mispredicted branch per row).
   void pairBlockSimd(int b, int e, int tid, Acc* A, Flag& fl, std::vector<GeoRecord>& rec, GeoScratch& scratch,
-                     int64_t& touching, int64_t& geo_count) {
+                     int64_t& touching, int64_t& geo_count, OnTheFlyIntegration* otf) {
     if (kChunkTarget + max_row + 4 <= kFixedCap)
-      pairBlockSimdT<kFixedCap>(b, e, tid, A, fl, rec, scratch, touching, geo_count);
+      pairBlockSimdT<kFixedCap>(b, e, tid, A, fl, rec, scratch, touching, geo_count, otf);
     else
-      pairBlockSimdT<0>(b, e, tid, A, fl, rec, scratch, touching, geo_count);
+      pairBlockSimdT<0>(b, e, tid, A, fl, rec, scratch, touching, geo_count, otf);
   }
   template <int kCap>  // 0: the stride is ch.cap at run time
   void pairBlockSimdT(int b, int e, int tid, Acc* A, Flag& fl, std::vector<GeoRecord>& rec, GeoScratch& scratch,
-                      int64_t& touching, int64_t& geo_count) {
+                      int64_t& touching, int64_t& geo_count, OnTheFlyIntegration* otf) {
     PairChunk& ch = chunks[tid];
     if (kCap > 0) {
       if (ch.cap != kCap) ch.reserve(kCap);
@@ -999,6 +1051,9 @@ struct Simulation::Impl {
       }
       for (int i = row0; i < row; ++i)
         if (all_near || geo_near[i]) geo_count += geometryOf(i, fl, rec, scratch);
+      // (a flagged contact stops it: the blow-up report shows the sphere before the step)
+      if (otf && fl.reason == kNone && row > otf->from)
+        integrateRange(std::max(row0, otf->from), row, otf->in, *otf->fl, *otf->md2);
     }
   }
 
@@ -1198,15 +1253,57 @@ struct Simulation::Impl {
   }
 
   void integrate() {
-    const int N = n();
-    const double h = dt;
-    const Eigen::Vector3d grav = cfg.gravity_m_per_s2;
-    const double vmax2 = cfg.max_speed_mps * cfg.max_speed_mps;
     double md2 = 0.0;
-    // raw pointers: no reload of the vectors' data after every store (same arithmetic)
+#pragma omp parallel num_threads(nt) reduction(max : md2)
+    integratePhase(md2);
+    max_disp2 = md2;
+  }
+
+  // Pair phase, then integration, in one parallel region (one fork and join per step, not
+  // two; same operations, so the same results as pairForces() then integrate()). A flag
+  // raised by the pair phase skips the rest of the integration; checkFlags() then reports
+  // it (spheres integrated on the fly before it keep their new state).
+  void forcesAndIntegration() {
+    pairSetup();
+    int64_t touching = 0, geo_count = 0;
+    double md2 = 0.0;
+#pragma omp parallel num_threads(nt) reduction(+ : touching, geo_count) reduction(max : md2)
+    {
+      const int deferred_end = pairPhase(touching, geo_count, &md2);
+#pragma omp barrier
+      bool flagged = false;
+      for (const Flag& fl : flags) flagged = flagged || fl.reason != kNone;
+      if (!flagged) {  // the same decision in every thread
+        if (deferred_end < 0) {
+          integratePhase(md2);
+        } else {
+          const int tid = omp_get_thread_num();
+          integrateRange(part[tid], deferred_end, integrationInputs(), iflags[tid], md2);
+          integrateClumps(md2);
+        }
+      }
+    }
+    stats.touching_pairs = touching;
+    stats.geometry_contacts = geo_count;
+    max_disp2 = md2;
+  }
+
+  IntegrationInputs integrationInputs() const {  // after the partition of this pass
     const int na = acc_used;
-    acc_ptr.resize(na);
-    for (int a = 0; a < na; ++a) acc_ptr[a] = acc[a].data();
+    return IntegrationInputs{dt, cfg.max_speed_mps * cfg.max_speed_mps, cfg.gravity_m_per_s2, na, n(),
+                             na == 1 && acc_lo[0] <= 0 && acc_hi[0] >= n()};
+  }
+  // Integration of the spheres [i0, i1) (free spheres; clump elements only store their
+  // force, torque and rolling torque for integrateClumps()). Reads every thread's
+  // accumulator through acc_ptr; flags go to fl, the largest squared displacement since
+  // the last rebuild to md2.
+  void integrateRange(int i0, int i1, const IntegrationInputs& in, Flag& fl, double& md2) {
+    const double h = in.h;
+    const Eigen::Vector3d grav = in.grav;
+    const double vmax2 = in.vmax2;
+    const int na = in.na;
+    const bool one_full = in.one_full;
+    // raw pointers: no reload of the vectors' data after every store (same arithmetic)
     const Acc* const* acc_p = acc_ptr.data();
     const int* lo_a = acc_lo.data();
     const int* hi_a = acc_hi.data();
@@ -1220,99 +1317,106 @@ struct Simulation::Impl {
     const double* __restrict IM = inv_m.data();
     const double* __restrict II = inv_i.data();
     const int32_t* __restrict Body = body.data();
-    // one accumulator covering every sphere (1 thread): no per-sphere range loop
-    const bool one_full = na == 1 && lo_a[0] <= 0 && hi_a[0] >= N;
-#pragma omp parallel num_threads(nt) reduction(max : md2)
-    {
-      Flag& fl = flags[omp_get_thread_num()];
-#pragma omp for schedule(static)
-      for (int i = 0; i < N; ++i) {
-        Eigen::Vector3d F = FG[i], T = TG[i];
-        double Mr = MRG[i];
-        if (one_full) {
-          const Acc& q = acc_p[0][i];
+    for (int i = i0; i < i1; ++i) {
+      Eigen::Vector3d F = FG[i], T = TG[i];
+      double Mr = MRG[i];
+      if (one_full) {
+        const Acc& q = acc_p[0][i];
+        F += q.f;
+        T += q.t;
+        Mr += q.mr;
+      } else {
+        for (int a = 0; a < na; ++a) {  // fixed thread order: deterministic for a given thread count
+          if (i < lo_a[a] || i >= hi_a[a]) continue;  // +0 there
+          const Acc& q = acc_p[a][i];
           F += q.f;
           T += q.t;
           Mr += q.mr;
-        } else {
-          for (int a = 0; a < na; ++a) {  // fixed thread order: deterministic for a given thread count
-            if (i < lo_a[a] || i >= hi_a[a]) continue;  // +0 there
-            const Acc& q = acc_p[a][i];
-            F += q.f;
-            T += q.t;
-            Mr += q.mr;
-          }
         }
-        if (Body[i] >= 0) {
-          f[i] = F; t[i] = T; mr[i] = Mr;
-          continue;
-        }
-        Eigen::Vector3d vi = V[i] + (F * IM[i] + grav) * h;
-        Eigen::Vector3d wi = W[i] + T * (II[i] * h);
-        if (Mr > 0.0) {
-          const double dw = Mr * II[i] * h, wn = wi.norm();
-          wi = wn <= dw ? Eigen::Vector3d::Zero() : Eigen::Vector3d(wi * (1.0 - dw / wn));
-        }
-        const Eigen::Vector3d xi = X[i] + vi * h;
-        V[i] = vi;
-        W[i] = wi;
-        X[i] = xi;
-        const double v2 = vi.squaredNorm();
-        // x * 0 is NaN exactly when x is infinite or NaN: one test for "xi, v2 or wi is not
-        // finite" (the same condition as the allFinite() / isfinite() chain)
-        const double z = ((xi.x() * 0.0 + xi.y() * 0.0) + (xi.z() * 0.0 + v2 * 0.0)) +
-                         ((wi.x() * 0.0 + wi.y() * 0.0) + wi.z() * 0.0);
-        if (z != z) fl.set(i, kNonFinite, v2);
-        else if (v2 > vmax2) fl.set(i, kSpeed, std::sqrt(v2));
-        md2 = std::max(md2, (xi - XB[i]).squaredNorm());
       }
+      if (Body[i] >= 0) {
+        f[i] = F; t[i] = T; mr[i] = Mr;
+        continue;
+      }
+      Eigen::Vector3d vi = V[i] + (F * IM[i] + grav) * h;
+      Eigen::Vector3d wi = W[i] + T * (II[i] * h);
+      if (Mr > 0.0) {
+        const double dw = Mr * II[i] * h, wn = wi.norm();
+        wi = wn <= dw ? Eigen::Vector3d::Zero() : Eigen::Vector3d(wi * (1.0 - dw / wn));
+      }
+      const Eigen::Vector3d xi = X[i] + vi * h;
+      V[i] = vi;
+      W[i] = wi;
+      X[i] = xi;
+      const double v2 = vi.squaredNorm();
+      // x * 0 is NaN exactly when x is infinite or NaN: one test for "xi, v2 or wi is not
+      // finite" (the same condition as the allFinite() / isfinite() chain)
+      const double z = ((xi.x() * 0.0 + xi.y() * 0.0) + (xi.z() * 0.0 + v2 * 0.0)) +
+                       ((wi.x() * 0.0 + wi.y() * 0.0) + wi.z() * 0.0);
+      if (z != z) fl.set(i, kNonFinite, v2);
+      else if (v2 > vmax2) fl.set(i, kSpeed, std::sqrt(v2));
+      md2 = std::max(md2, (xi - XB[i]).squaredNorm());
     }
-    if (!clumps.empty()) {
-      const int C = static_cast<int>(clumps.size());
-#pragma omp parallel num_threads(nt) reduction(max : md2)
-      {
-        Flag& fl = flags[omp_get_thread_num()];
+  }
+
+  // One thread's share of the integration (inside a parallel region, after the pair
+  // phase): the spheres of a static split, then (after a barrier) the clumps.
+  void integratePhase(double& md2) {
+    const IntegrationInputs in = integrationInputs();
+    const int T = omp_get_num_threads(), tid = omp_get_thread_num();
+    integrateRange(static_cast<int>(static_cast<int64_t>(in.n) * tid / T),
+                   static_cast<int>(static_cast<int64_t>(in.n) * (tid + 1) / T), in, iflags[tid], md2);
+    integrateClumps(md2);
+  }
+
+  // Clumps from their elements' forces (inside a parallel region, after every sphere's
+  // integrateRange(): starts with a barrier).
+  void integrateClumps(double& md2) {
+    if (clumps.empty()) return;
+#pragma omp barrier
+    const double h = dt;
+    const Eigen::Vector3d grav = cfg.gravity_m_per_s2;
+    const double vmax2 = cfg.max_speed_mps * cfg.max_speed_mps;
+    const int C = static_cast<int>(clumps.size());
+    Flag& fl = iflags[omp_get_thread_num()];
 #pragma omp for schedule(static)
-        for (int c = 0; c < C; ++c) {
-          Clump& cl = clumps[c];
-          const auto& idx = clump_idx[c];
-          Eigen::Vector3d F = cl.mass * grav, T = Eigen::Vector3d::Zero();
-          double Mr = 0.0;
-          for (int e : idx) {
-            F += f[e];
-            T += (x[e] - cl.x).cross(f[e]) + t[e];
-            Mr += mr[e];
-          }
-          cl.v += F * (h / cl.mass);
-          cl.x += cl.v * h;
-          Eigen::Matrix3d R = cl.q.toRotationMatrix();
-          Eigen::Vector3d wb = R.transpose() * cl.w;
-          const Eigen::Vector3d Tb = R.transpose() * T;
-          wb += h * (Tb - wb.cross(cl.inertia.cwiseProduct(wb))).cwiseQuotient(cl.inertia);
-          const double wn = wb.norm();
-          if (Mr > 0.0 && wn > 0.0) {
-            const Eigen::Vector3d nw = wb - h * Mr * (wb / wn).cwiseQuotient(cl.inertia);
-            wb = nw.dot(wb) <= 0.0 ? Eigen::Vector3d::Zero() : nw;
-          }
-          const double ang = wb.norm() * h;
-          if (ang > 0.0) cl.q = (cl.q * Eigen::Quaterniond(Eigen::AngleAxisd(ang, wb.normalized()))).normalized();
-          R = cl.q.toRotationMatrix();
-          cl.w = R * wb;
-          for (size_t q = 0; q < idx.size(); ++q) {
-            const int e = idx[q];
-            const Eigen::Vector3d arm = R * cl.offsets[q];
-            x[e] = cl.x + arm;
-            v[e] = cl.v + cl.w.cross(arm);
-            w[e] = cl.w;
-            const double v2 = v[e].squaredNorm();
-            if (!x[e].allFinite() || !std::isfinite(v2)) fl.set(e, kNonFinite, v2);
-            else if (v2 > vmax2) fl.set(e, kSpeed, std::sqrt(v2));
-            md2 = std::max(md2, (x[e] - x_build[e]).squaredNorm());
-          }
-        }
+    for (int c = 0; c < C; ++c) {
+      Clump& cl = clumps[c];
+      const auto& idx = clump_idx[c];
+      Eigen::Vector3d F = cl.mass * grav, T = Eigen::Vector3d::Zero();
+      double Mr = 0.0;
+      for (int e : idx) {
+        F += f[e];
+        T += (x[e] - cl.x).cross(f[e]) + t[e];
+        Mr += mr[e];
+      }
+      cl.v += F * (h / cl.mass);
+      cl.x += cl.v * h;
+      Eigen::Matrix3d R = cl.q.toRotationMatrix();
+      Eigen::Vector3d wb = R.transpose() * cl.w;
+      const Eigen::Vector3d Tb = R.transpose() * T;
+      wb += h * (Tb - wb.cross(cl.inertia.cwiseProduct(wb))).cwiseQuotient(cl.inertia);
+      const double wn = wb.norm();
+      if (Mr > 0.0 && wn > 0.0) {
+        const Eigen::Vector3d nw = wb - h * Mr * (wb / wn).cwiseQuotient(cl.inertia);
+        wb = nw.dot(wb) <= 0.0 ? Eigen::Vector3d::Zero() : nw;
+      }
+      const double ang = wb.norm() * h;
+      if (ang > 0.0) cl.q = (cl.q * Eigen::Quaterniond(Eigen::AngleAxisd(ang, wb.normalized()))).normalized();
+      R = cl.q.toRotationMatrix();
+      cl.w = R * wb;
+      for (size_t q = 0; q < idx.size(); ++q) {
+        const int e = idx[q];
+        const Eigen::Vector3d arm = R * cl.offsets[q];
+        x[e] = cl.x + arm;
+        v[e] = cl.v + cl.w.cross(arm);
+        w[e] = cl.w;
+        const double v2 = v[e].squaredNorm();
+        if (!x[e].allFinite() || !std::isfinite(v2)) fl.set(e, kNonFinite, v2);
+        else if (v2 > vmax2) fl.set(e, kSpeed, std::sqrt(v2));
+        md2 = std::max(md2, (x[e] - x_build[e]).squaredNorm());
       }
     }
-    max_disp2 = md2;
   }
 
   void reduceMeshForces() {
@@ -1326,9 +1430,9 @@ struct Simulation::Impl {
       }
   }
 
-  void checkFlags(const char* phase) {
+  void checkFlags(const char* phase, std::vector<Flag>& raised) {
     Flag worst;
-    for (auto& fl : flags) {
+    for (auto& fl : raised) {
       if (fl.reason != kNone) worst.set(fl.index, fl.reason, fl.value);
       fl = Flag{};
     }
@@ -1351,14 +1455,19 @@ struct Simulation::Impl {
   void oneStep() {
     updateMeshes();
     if (needRebuild()) rebuild();
-    pairForces();  // pair and geometry contacts in one pass over the spheres
-    checkFlags("contact forces");
-    if (!effects.empty()) applyEffects();
-    integrate();
+    if (effects.empty()) {
+      forcesAndIntegration();
+      checkFlags("contact forces", flags);
+    } else {
+      pairForces();  // pair and geometry contacts in one pass over the spheres
+      checkFlags("contact forces", flags);
+      applyEffects();
+      integrate();
+    }
     reduceMeshForces();
     time += dt;
     ++steps;
-    checkFlags("integration");
+    checkFlags("integration", iflags);
   }
 };
 
@@ -1384,6 +1493,7 @@ Simulation::Simulation(MaterialTable materials, SimulationConfig config,
   impl_->records.resize(impl_->nt);
   impl_->acc.resize(impl_->nt);
   impl_->flags.resize(impl_->nt);
+  impl_->iflags.resize(impl_->nt);
 }
 
 Simulation::~Simulation() = default;

@@ -28,7 +28,10 @@
 /// the scalar loop.
 ///
 /// Integration: semi-implicit (symplectic) Euler, v += F/m dt then x += v dt, with forces
-/// evaluated from the state at the start of the step. Clumps: Euler's equations in the
+/// evaluated from the state at the start of the step. Without effects, a step is one
+/// parallel region: each thread integrates the spheres of its rows that no other thread's
+/// accumulator covers right after their chunk (later rows read only partners j > i, so
+/// nothing reads them again in the step), the rest after a barrier; same results. Clumps: Euler's equations in the
 /// principal frame, orientation as a unit quaternion (Hamilton, body w.r.t. world).
 ///
 /// Frames: world z up; gravity from the config. Units SI.
