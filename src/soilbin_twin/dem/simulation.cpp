@@ -925,6 +925,8 @@ struct Simulation::Impl {
     int32_t* Cp = ch.cpair.data();  // read by the kernel
     ChunkRowSum* __restrict RowF = row_f.data();
     const bool all_near = geo_near.size() != x.size();
+    const int64_t* GKey = gkey.data();
+    const double* GHist = ghist.data();
     const bool rolling = cfg.model.rolling_model == RollingModel::kConstantTorque;
     int row = b;
     while (row < e) {
@@ -934,6 +936,13 @@ struct Simulation::Impl {
       // (the first row r with NbS[r] - k0 >= kChunkTarget, NbS is sorted: a binary search)
       row = static_cast<int>(std::lower_bound(NbS + row0, NbS + std::min(e, row0 + kChunkTarget), k0 + kChunkTarget) - NbS);
       const int k1 = NbS[row];
+      // the geometry slots of this chunk's spheres near geometry, read at its end: sparse
+      // (about one sphere in eight), so the hardware prefetcher does not fetch them
+      for (int i = row0; i < row; ++i)
+        if (all_near || geo_near[i]) {
+          __builtin_prefetch(GKey + static_cast<size_t>(i) * kGeoSlots);
+          __builtin_prefetch(GHist + static_cast<size_t>(i) * kGeoSlots * 4);
+        }
       // pass A: separation test, touching pairs compacted without a branch (slot n is
       // written always and kept only if touching); separated ones lose their history
       int n = 0;
@@ -1340,9 +1349,17 @@ struct Simulation::Impl {
       }
       Eigen::Vector3d vi = V[i] + (F * IM[i] + grav) * h;
       Eigen::Vector3d wi = W[i] + T * (II[i] * h);
-      if (Mr > 0.0) {
-        const double dw = Mr * II[i] * h, wn = wi.norm();
-        wi = wn <= dw ? Eigen::Vector3d::Zero() : Eigen::Vector3d(wi * (1.0 - dw / wn));
+      if (Mr > 0.0) {  // the rolling torque takes |w| down by dw, to 0 at most
+        const double dw = Mr * II[i] * h, wn2 = wi.squaredNorm(), dw2 = dw * dw;
+        // Most spheres of a bed at rest stop here; the square root only where the squares
+        // do not decide |w| <= dw. dw2 normal: 0.999999 * dw2, rounded twice, is below the
+        // exact dw^2, so wn2 below it gives sqrt(wn2) <= dw exactly (the same branch).
+        if (dw2 >= std::numeric_limits<double>::min() && wn2 < 0.999999 * dw2) {
+          wi.setZero();
+        } else {
+          const double wn = std::sqrt(wn2);  // = wi.norm()
+          wi = wn <= dw ? Eigen::Vector3d::Zero() : Eigen::Vector3d(wi * (1.0 - dw / wn));
+        }
       }
       const Eigen::Vector3d xi = X[i] + vi * h;
       V[i] = vi;
