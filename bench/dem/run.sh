@@ -4,13 +4,14 @@
 # settled 20 000-sphere bed of ../shared/bench/liggghts (in.deposit) with the tine of
 # in.bench_tool pulled at 0.5 m/s, 0.15 m deep, dt = 9.2e-6 s. Our engine runs at 1 and 2
 # OpenMP threads on the very bed LIGGGHTS deposited (bed_xyzr.txt), LIGGGHTS at 1 and 2
-# MPI ranks. Prints particle-steps/s, bytes per particle, the ratio and the tool forces:
+# MPI ranks, in REPS alternating rounds (medians reported). Prints particle-steps/s, bytes
+# per particle, the ratios and the tool forces:
 # ours with the paper's EDEM contact model, ours with the LIGGGHTS decks' model
 # (config/dem/bench_scene_liggghts_model.yaml) and LIGGGHTS', side by side.
 # With BULK=1 it also deposits our own beds at 2900 and 2000 kg/m^3 and prints their bulk
 # density (paper: 1402 and 1009 kg/m^3).
 #
-# Usage: bench/dem/run.sh [NSTEPS=2000] [BUILD_DIR=/tmp/build_dem]
+# Usage: [REPS=3] bench/dem/run.sh [NSTEPS=2000] [BUILD_DIR=/tmp/build_dem]
 # The LIGGGHTS deposit (about 5 min) and our beds are cached in $WORK between runs.
 set -euo pipefail
 NSTEPS=${1:-2000}
@@ -44,38 +45,54 @@ force_stats() {  # file t_col fx_col fz_col t_from t_to -> "mean_fx mean_fz"
 T_END=$(awk -v n="$NSTEPS" 'BEGIN { printf "%.6f", n * 9.2e-6 }')
 if [ "$NSTEPS" -ge 19600 ]; then TA=0.09; TB=0.18; else TA=$(awk -v t="$T_END" 'BEGIN { printf "%.6f", t / 2 }'); TB=$T_END; fi
 
-declare -A RATE CPU
+# Both engines run REPS alternating rounds (1 thread, 1 rank, 2 threads, 2 ranks each):
+# this machine's speed drifts by +-20 % over minutes, so each ratio compares runs made
+# back to back, and the figures are medians over the rounds.
+REPS=${REPS:-3}
+# OpenMP wait policy: the library's default unless OMP_WAIT_POLICY is set, as a user runs
+# the engine (idle threads spin a while before they sleep, as MPI ranks busy-poll). On a
+# machine shared with other jobs, OMP_WAIT_POLICY=PASSIVE keeps a spinning thread from
+# taking the core its partner needs.
+median() { tr ' ' '\n' | grep . | sort -g | awk '{a[NR] = $1} END { printf "%.4g", NR % 2 ? a[(NR + 1) / 2] : (a[NR / 2] + a[NR / 2 + 1]) / 2 }'; }
+field() { grep '^RESULT' "$1" | sed "s/.* $2=\([^ ]*\).*/\1/"; }
+soilbin() {  # threads scene out force_file
+  "$BENCH" --scene "$REPO/config/dem/$2" --bed-xyzr bed_xyzr.txt --zsurf 0.32 --dt 9.2e-6 --threads "$1" \
+    --steps "$NSTEPS" --case tool --force-out "$4" > "$3" 2>&1 || { cat "$3"; exit 1; }
+}
+declare -A ALL
 echo "1-min load before: $(cut -d' ' -f1 /proc/loadavg) (other jobs on the machine slow both engines)"
-for nt in 1 2; do
-  # PASSIVE: idle OpenMP threads sleep instead of spinning; on this shared 2-core machine a
-  # spinning thread steals the core its partner needs (a 5x slowdown was seen under load)
-  OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-PASSIVE} "$BENCH" --scene "$REPO/config/dem/bench_scene.yaml" --bed-xyzr bed_xyzr.txt --zsurf 0.32 --dt 9.2e-6 --threads $nt \
-    --steps "$NSTEPS" --case tool --force-out force_soilbin_t$nt.txt > out.soilbin_t$nt 2>&1 || { cat out.soilbin_t$nt; exit 1; }
-  RATE[s$nt]=$(grep '^RESULT' out.soilbin_t$nt | sed 's/.*psteps_per_s=\([^ ]*\).*/\1/')
-  CPU[s$nt]=$(grep '^RESULT' out.soilbin_t$nt | sed 's/.*psteps_per_cpu_s=\([^ ]*\).*/\1/')
-  BYTES=$(grep '^RESULT' out.soilbin_t$nt | sed 's/.*bytes_per_particle=\([^ ]*\).*/\1/')
+echo "OpenMP wait policy: ${OMP_WAIT_POLICY:-the library default}; $REPS alternating rounds"
+for r in $(seq "$REPS"); do
+  soilbin 1 bench_scene.yaml out.soilbin_t1 force_soilbin_t1.txt
+  liggghts -in in.bench_tool -var nsteps "$NSTEPS" -var ffile force_liggghts_np1.txt -log log.lig_np1 > out.lig_np1 2>&1
+  soilbin 2 bench_scene.yaml out.soilbin_t2 force_soilbin_t2.txt
+  mpirun --allow-run-as-root -np 2 liggghts -in in.bench_tool -var nsteps "$NSTEPS" -var ffile force_liggghts_np2.txt \
+    -log log.lig_np2 > out.lig_np2 2>&1
+  s1=$(field out.soilbin_t1 psteps_per_s); s2=$(field out.soilbin_t2 psteps_per_s)
+  l1=$(loop_rate log.lig_np1); l2=$(loop_rate log.lig_np2)
+  ALL[s1]+="$s1 "; ALL[s2]+="$s2 "; ALL[l1]+="$l1 "; ALL[l2]+="$l2 "
+  ALL[c1]+="$(field out.soilbin_t1 psteps_per_cpu_s) "; ALL[c2]+="$(field out.soilbin_t2 psteps_per_cpu_s) "
+  ALL[q1]+="$(awk -v a="$s1" -v b="$l1" 'BEGIN { printf "%.3f", a / b }') "
+  ALL[q2]+="$(awk -v a="$s2" -v b="$l2" 'BEGIN { printf "%.3f", a / b }') "
+  echo "round $r: soilbin $s1 / $s2, LIGGGHTS $l1 / $l2 p-steps/s (1 / 2 threads or ranks)"
 done
+BYTES=$(field out.soilbin_t2 bytes_per_particle)
 # the same scene with the LIGGGHTS decks' contact model (bench_scene_liggghts_model.yaml):
 # tells the engines' tool-force difference apart from the models'
-OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-PASSIVE} "$BENCH" --scene "$REPO/config/dem/bench_scene_liggghts_model.yaml" --bed-xyzr bed_xyzr.txt --zsurf 0.32 --dt 9.2e-6 --threads 2 \
-  --steps "$NSTEPS" --case tool --force-out force_soilbin_ligmodel_t2.txt > out.soilbin_ligmodel_t2 2>&1 || { cat out.soilbin_ligmodel_t2; exit 1; }
-RATE[m2]=$(grep '^RESULT' out.soilbin_ligmodel_t2 | sed 's/.*psteps_per_s=\([^ ]*\).*/\1/')
-liggghts -in in.bench_tool -var nsteps "$NSTEPS" -var ffile force_liggghts_np1.txt -log log.lig_np1 > out.lig_np1 2>&1
-mpirun --allow-run-as-root -np 2 liggghts -in in.bench_tool -var nsteps "$NSTEPS" -var ffile force_liggghts_np2.txt \
-  -log log.lig_np2 > out.lig_np2 2>&1
-RATE[l1]=$(loop_rate log.lig_np1)
-RATE[l2]=$(loop_rate log.lig_np2)
+soilbin 2 bench_scene_liggghts_model.yaml out.soilbin_ligmodel_t2 force_soilbin_ligmodel_t2.txt
+declare -A RATE
+for k in s1 s2 l1 l2 c1 c2 q1 q2; do RATE[$k]=$(echo "${ALL[$k]}" | median); done
+RATE[m2]=$(field out.soilbin_ligmodel_t2 psteps_per_s)
 LIG_BYTES=$(grep -a "Memory usage per processor" log.lig_np1 | tail -1 | awk '{printf "%.0f", $(NF-1) * 1048576 / 19910}')
 
 echo "== soilbin DEM vs LIGGGHTS 3.8 (Debian), same bed, tine at 0.5 m/s, $NSTEPS steps, dt 9.2e-6 s =="
-printf "%-28s %14s\n" "engine" "p-steps/s"
-printf "%-28s %14s\n" "soilbin, 1 thread" "${RATE[s1]}" "soilbin, 2 threads" "${RATE[s2]}" \
-  "soilbin, LIGGGHTS' model, 2 thr" "${RATE[m2]}" \
-  "LIGGGHTS, 1 rank" "${RATE[l1]}" "LIGGGHTS, 2 MPI ranks" "${RATE[l2]}"
-echo "soilbin per CPU-second: 1 thread ${CPU[s1]}, 2 threads ${CPU[s2]} (N x steps / process CPU time)"
+printf "%-32s %14s   %s\n" "engine (median of $REPS)" "p-steps/s" "rounds"
+printf "%-32s %14s   %s\n" "soilbin, 1 thread" "${RATE[s1]}" "${ALL[s1]}" "soilbin, 2 threads" "${RATE[s2]}" "${ALL[s2]}" \
+  "LIGGGHTS, 1 rank" "${RATE[l1]}" "${ALL[l1]}" "LIGGGHTS, 2 MPI ranks" "${RATE[l2]}" "${ALL[l2]}" \
+  "soilbin, LIGGGHTS' model, 2 thr" "${RATE[m2]}" "(once)"
+echo "soilbin per CPU-second: 1 thread ${RATE[c1]}, 2 threads ${RATE[c2]} (N x steps / process CPU time)"
 echo "1-min load after: $(cut -d' ' -f1 /proc/loadavg)"
-awk -v a="${RATE[s1]}" -v b="${RATE[l1]}" -v c="${RATE[s2]}" -v d="${RATE[l2]}" \
-  'BEGIN { printf "RATIO 1 thread / 1 rank = %.2f ; 2 threads / 2 ranks = %.2f (goal >= 3)\n", a / b, c / d }'
+echo "RATIO 1 thread / 1 rank = ${RATE[q1]} ; 2 threads / 2 ranks = ${RATE[q2]} (goal >= 3; medians of the rounds' ratios: ${ALL[q1]}/ ${ALL[q2]})"
 echo "bytes per particle: soilbin ${BYTES} (all per-sphere and per-contact arrays, 2 threads); LIGGGHTS ~${LIG_BYTES} ('Memory usage per processor' / atoms, 1 rank)"
 echo "tool force, mean over t = ${TA}-${TB} s (force on the tine, N; draft = -Fx):"
 read -r a b n <<< "$(force_stats force_soilbin_t2.txt 1 3 5 "$TA" "$TB")"
