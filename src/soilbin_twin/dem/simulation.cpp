@@ -673,6 +673,32 @@ struct Simulation::Impl {
     }
   }
 
+  // Rows [part[t], deferredEnd(t)) of block t are covered by an earlier block's
+  // accumulator too: integrated after the pair phase (integrateDeferred()).
+  int deferredEnd(int t) const {
+    int end = part[t];
+    for (int a = 0; a < t; ++a) end = std::max(end, acc_hi[a]);
+    return std::min(end, part[t + 1]);
+  }
+
+  // After the pair phase's barrier: every block's deferred rows, shared evenly by the team
+  // (any thread may integrate any sphere: it reads every accumulator), then the clumps.
+  void integrateDeferred(double& md2) {
+    const int T = omp_get_num_threads(), tid = omp_get_thread_num();
+    int64_t total = 0;
+    for (int t = 0; t < acc_used; ++t) total += deferredEnd(t) - part[t];
+    const int64_t lo = total * tid / T, hi = total * (tid + 1) / T;
+    const IntegrationInputs in = integrationInputs();
+    int64_t pos = 0;  // position of block t's deferred rows in the concatenation
+    for (int t = 0; t < acc_used; ++t) {
+      const int64_t len = deferredEnd(t) - part[t];
+      const int64_t a = std::max(lo, pos), b = std::min(hi, pos + len);
+      if (a < b) integrateRange(part[t] + static_cast<int>(a - pos), part[t] + static_cast<int>(b - pos), in, iflags[tid], md2);
+      pos += len;
+    }
+    integrateClumps(md2);
+  }
+
   void usePartition(int T) {
     acc_used = T;
     makePartition(T);
@@ -685,7 +711,8 @@ struct Simulation::Impl {
   // threads next put a barrier after it. With md2 (forcesAndIntegration()), the SIMD path
   // also integrates the spheres of its rows that no other thread's accumulator covers,
   // chunk by chunk while their data are in cache, and returns the end of the rows
-  // [part[tid], end) left to integrate after the barrier; -1: nothing integrated.
+  // [part[tid], end) left to integrate after the barrier (integrateDeferred()); -1:
+  // nothing integrated.
   int pairPhase(int64_t& touching, int64_t& geo_count, double* md2 = nullptr) {
     const int N = n();
     const auto& opt = cfg.model;
@@ -705,9 +732,7 @@ struct Simulation::Impl {
         OnTheFlyIntegration otf;
         if (md2) {
           otf.in = integrationInputs();
-          otf.from = part[tid];
-          for (int t = 0; t < tid; ++t) otf.from = std::max(otf.from, acc_hi[t]);
-          otf.from = std::min(otf.from, part[tid + 1]);
+          otf.from = deferredEnd(tid);
           otf.fl = &iflags[tid];
           otf.md2 = md2;
         }
@@ -1283,13 +1308,8 @@ struct Simulation::Impl {
       bool flagged = false;
       for (const Flag& fl : flags) flagged = flagged || fl.reason != kNone;
       if (!flagged) {  // the same decision in every thread
-        if (deferred_end < 0) {
-          integratePhase(md2);
-        } else {
-          const int tid = omp_get_thread_num();
-          integrateRange(part[tid], deferred_end, integrationInputs(), iflags[tid], md2);
-          integrateClumps(md2);
-        }
+        if (deferred_end < 0) integratePhase(md2);
+        else integrateDeferred(md2);
       }
     }
     stats.touching_pairs = touching;
