@@ -710,10 +710,9 @@ struct Simulation::Impl {
   // below, for the wall and mesh contacts). Callers that read the accumulators of other
   // threads next put a barrier after it. With md2 (forcesAndIntegration()), the SIMD path
   // also integrates the spheres of its rows that no other thread's accumulator covers,
-  // chunk by chunk while their data are in cache, and returns the end of the rows
-  // [part[tid], end) left to integrate after the barrier (integrateDeferred()); -1:
-  // nothing integrated.
-  int pairPhase(int64_t& touching, int64_t& geo_count, double* md2 = nullptr) {
+  // chunk by chunk while their data are in cache, and returns true: the rest are left to
+  // integrateDeferred() after the barrier.
+  bool pairPhase(int64_t& touching, int64_t& geo_count, double* md2 = nullptr) {
     const int N = n();
     const auto& opt = cfg.model;
     const double maxov = cfg.max_overlap_fraction;
@@ -737,7 +736,7 @@ struct Simulation::Impl {
           otf.md2 = md2;
         }
         pairBlockSimd(part[tid], part[tid + 1], tid, A, fl, rec, scratch, touching, geo_count, md2 ? &otf : nullptr);
-        return md2 ? otf.from : -1;
+        return md2 != nullptr;
       } else
 #pragma omp for schedule(static)
       for (int i = 0; i < N; ++i) {
@@ -791,7 +790,7 @@ struct Simulation::Impl {
         geo_count += geometryOf(i, fl, rec, scratch);
       }
     }
-    return -1;
+    return false;
   }
 
   struct Cand {
@@ -1303,13 +1302,13 @@ struct Simulation::Impl {
     double md2 = 0.0;
 #pragma omp parallel num_threads(nt) reduction(+ : touching, geo_count) reduction(max : md2)
     {
-      const int deferred_end = pairPhase(touching, geo_count, &md2);
+      const bool on_the_fly = pairPhase(touching, geo_count, &md2);
 #pragma omp barrier
       bool flagged = false;
       for (const Flag& fl : flags) flagged = flagged || fl.reason != kNone;
       if (!flagged) {  // the same decision in every thread
-        if (deferred_end < 0) integratePhase(md2);
-        else integrateDeferred(md2);
+        if (on_the_fly) integrateDeferred(md2);
+        else integratePhase(md2);
       }
     }
     stats.touching_pairs = touching;
