@@ -3,7 +3,7 @@
 // pair_kernel.cpp (x86-64 baseline) and pair_kernel_avx2.cpp (-mavx2). Define
 // SOILBIN_PAIR_KERNEL_NAME before including. Everything else here has internal linkage,
 // so the two builds never mix. Each statement mirrors one line of contactForce()
-// (contact_law.h) or of the pair setup in Simulation::Impl::pairForces(); keep them in step.
+// (contact_law.h) or of the scalar pair setup in Simulation::Impl::pairPhase(); keep them in step.
 
 #include <cstring>
 

@@ -668,7 +668,7 @@ struct Simulation::Impl {
         max_row = 0;
         for (int i = 0; i < N; ++i) max_row = std::max(max_row, nb_start[i + 1] - nb_start[i]);
       }
-      if (e_rstar.size() != nb_j.size() || e_pair.size() != nb_j.size()) entryConstants();
+      if (e_rstar.size() != nb_j.size()) entryConstants();  // (sizes e_ct and e_pair too)
       usePartition(nt);  // the team size asked for; pairPhase() redoes it if the team differs
     }
   }
@@ -898,7 +898,7 @@ struct Simulation::Impl {
     double* md2 = nullptr;
   };
   // Particle pairs of the rows [b, e) through the SIMD kernel, then their geometry
-  // contacts. Same operations in the same order as the scalar loop in pairForces(): the
+  // contacts. Same operations in the same order as the scalar loop in pairPhase(): the
   // kernel evaluates contactForce() per lane (pair_kernel.h), the accumulation below adds
   // in list order. A chunk holds whole rows (about kChunkTarget list entries); every loop
   // runs flat over entries or contacts, without a per-row inner loop (its exit is a
