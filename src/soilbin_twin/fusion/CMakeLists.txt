@@ -3,6 +3,7 @@ add_library(soilbin_fusion
   attitude_math.cpp
   fusion_config.cpp
   kinematic_smoother.cpp
+  pass_trajectory.cpp
   rest_detector.cpp
   sample_buffer.cpp
   trajectory_fusion.cpp

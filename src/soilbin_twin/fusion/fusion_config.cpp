@@ -59,6 +59,8 @@ std::string tiltName(TiltCorrection t) {
   return "per_rest";
 }
 const Range kRangeTiltFitOrder = Range::closed(1.0, 4.0);
+const Range kRangeFinalRest = Range::closed(0.1, 30.0);
+const Range kRangeMaxWait = Range::closed(0.1, 120.0);
 
 }  // namespace
 
@@ -83,6 +85,8 @@ std::vector<std::string> RestDetectorConfig::validate() const {
   check(e, "min_rest_s", min_rest_s, kRangePositive);
   check(e, "margin_s", margin_s, kRangeNonNegative);
   check(e, "min_initial_rest_s", min_initial_rest_s, kRangePositive);
+  check(e, "min_motion_s", min_motion_s, kRangeNonNegative);
+  check(e, "min_calibration_rest_s", min_calibration_rest_s, kRangePositive);
   check(e, "max_entry_speed_mps", max_entry_speed_mps, kRangePositive);
   check(e, "long_rest_s", long_rest_s, kRangePositive);
   check(e, "max_rest_tilt_rad", max_rest_tilt_rad, kRangePositive);
@@ -122,6 +126,16 @@ std::vector<std::string> FrameConfig::validate() const {
   return e;
 }
 
+std::vector<std::string> PassEndConfig::validate() const {
+  std::vector<std::string> e;
+  check(e, "final_rest_s", final_rest_s, kRangeFinalRest);
+  check(e, "max_wait_s", max_wait_s, kRangeMaxWait);
+  if (e.empty() && max_wait_s < final_rest_s)
+    e.push_back("max_wait_s = " + std::to_string(max_wait_s) + " is shorter than final_rest_s = " +
+                std::to_string(final_rest_s) + ": the rest could never be waited for");
+  return e;
+}
+
 std::vector<std::string> FusionConfig::validate() const {
   std::vector<std::string> e;
   check(e, "nominal_gravity_mps2", nominal_gravity_mps2, Range::closed(9.7, 9.9));
@@ -131,6 +145,7 @@ std::vector<std::string> FusionConfig::validate() const {
   append(e, attitude.validate(), "attitude.");
   append(e, smoother.validate(), "smoother.");
   append(e, frame.validate(), "frame.");
+  append(e, pass_end.validate(), "pass_end.");
   if (input.max_gap_s > 0 && rest.window_s > 0 && rest.window_s < input.max_gap_s)
     e.push_back("rest_detector.window_s = " + std::to_string(rest.window_s) +
                 " is shorter than input.max_gap_s = " + std::to_string(input.max_gap_s));
@@ -177,6 +192,9 @@ FusionConfig FusionConfig::load(const ConfigNode& n) {
     r.min_rest_s = rn.number("min_rest_s", r.min_rest_s, kRangePositive);
     r.margin_s = rn.number("margin_s", r.margin_s, kRangeNonNegative);
     r.min_initial_rest_s = rn.number("min_initial_rest_s", r.min_initial_rest_s, kRangePositive);
+    r.min_motion_s = rn.number("min_motion_s", r.min_motion_s, kRangeNonNegative);
+    r.min_calibration_rest_s =
+        rn.number("min_calibration_rest_s", r.min_calibration_rest_s, kRangePositive);
     r.max_entry_speed_mps =
         rn.number("max_entry_speed_mps", r.max_entry_speed_mps, kRangePositive);
     r.long_rest_s = rn.number("long_rest_s", r.long_rest_s, kRangePositive);
@@ -226,6 +244,11 @@ FusionConfig FusionConfig::load(const ConfigNode& n) {
     }
     f.initial_yaw_rad =
         fn.number("initial_yaw_rad", f.initial_yaw_rad, Range::closed(-M_PI, M_PI));
+  }
+  if (n.has("pass_end")) {
+    auto pn = n.child("pass_end");
+    c.pass_end.final_rest_s = pn.number("final_rest_s", c.pass_end.final_rest_s, kRangeFinalRest);
+    c.pass_end.max_wait_s = pn.number("max_wait_s", c.pass_end.max_wait_s, kRangeMaxWait);
   }
   return c;
 }

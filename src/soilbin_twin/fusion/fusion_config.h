@@ -51,6 +51,15 @@ struct RestDetectorConfig {
   double min_rest_s = 0.1;                      ///< shortest rest [s]
   double margin_s = 0.05;                       ///< trimmed from each end of a rest [s]
   double min_initial_rest_s = 0.5;              ///< calibration rest needed at the start [s]
+  /// A motion shorter than this between quiet runs before the first longer motion is a twitch
+  /// [s]: the gyro bias and |g| are then averaged over the quiet runs on both sides (one
+  /// calibration rest), so a twitch does not cut the calibration short. The gap is measured
+  /// between the detected runs, so it is the twitch widened by about window_s + 2 margin_s
+  /// (a 0.24 s twitch leaves a 0.44 s gap with the defaults).
+  double min_motion_s = 0.5;
+  /// A calibration rest (the pooled quiet runs) shorter than this is flagged
+  /// kShortCalibrationRest [s]: its gyro-bias estimate is not to be trusted.
+  double min_calibration_rest_s = 1.0;
   double max_entry_speed_mps = 0.2;             ///< dead-reckoned speed limit to enter rest [m/s]
   double long_rest_s = 2.0;                     ///< quiet this long is rest regardless [s]
   /// A shorter quiet run is a rest only if its accelerometer up agrees with the gyro-carried
@@ -148,6 +157,21 @@ struct FrameConfig {
   std::vector<std::string> validate() const;
 };
 
+/// What the fusion needs at the end of a pass. One source for the pass recorder (how long it
+/// keeps a bag open after END), the fusion node (when it computes the final path) and `soilbin
+/// fuse` (whether a recording holds it): config/fusion.yaml, key `fusion.pass_end`.
+struct PassEndConfig {
+  /// The sensor's rest after its last motion that removes the velocity drift [s]: a final rest
+  /// shorter than this is flagged kShortEndRest.
+  double final_rest_s = 1.0;
+  /// The recorder keeps a pass open after END at most this long, waiting for that rest [s];
+  /// when it does not come, the END event in the bag carries the reason.
+  double max_wait_s = 10.0;
+
+  /// Every problem found (empty when valid), each naming its key.
+  std::vector<std::string> validate() const;
+};
+
 /// All parameters of TrajectoryFusion (config/fusion.yaml, key `fusion`).
 struct FusionConfig {
   double nominal_gravity_mps2 = 9.80665;  ///< |g| used before calibration [m/s²]
@@ -157,6 +181,7 @@ struct FusionConfig {
   AttitudeConfig attitude;
   SmootherConfig smoother;
   FrameConfig frame;
+  PassEndConfig pass_end;
 
   /// Every problem found (empty when valid), each naming its key.
   std::vector<std::string> validate() const;

@@ -21,36 +21,40 @@ std::string fmt(double v, int precision = 3) {
   return s.str();
 }
 
-/// Mean gyro over the samples of `r` that are still by the calibration criterion (`still`);
-/// all samples of `r` when fewer than 10 are.
+/// Mean of `value(k)` over the samples of the intervals `rs` that are still by the calibration
+/// criterion (`still`); over all their samples when fewer than 10 are.
+template <typename Value>
+Eigen::Vector3d meanOverRests(const std::vector<bool>& still, const std::vector<SampleInterval>& rs,
+                              Value value) {
+  Eigen::Vector3d m = Eigen::Vector3d::Zero(), all = Eigen::Vector3d::Zero();
+  std::size_t count = 0, total = 0;
+  for (const auto& r : rs)
+    for (std::size_t k = r.begin; k < r.end; ++k) {
+      const Eigen::Vector3d v = value(k);
+      all += v;
+      ++total;
+      if (still[k]) {
+        m += v;
+        ++count;
+      }
+    }
+  return count >= 10 ? Eigen::Vector3d(m / static_cast<double>(count))
+                     : Eigen::Vector3d(all / static_cast<double>(total));
+}
+
+Eigen::Vector3d meanGyro(const std::vector<ImuMeasurement>& s, const std::vector<bool>& still,
+                         const std::vector<SampleInterval>& rs) {
+  return meanOverRests(still, rs, [&](std::size_t k) { return s[k].gyro_radps; });
+}
+
 Eigen::Vector3d meanGyro(const std::vector<ImuMeasurement>& s, const std::vector<bool>& still,
                          const SampleInterval& r) {
-  Eigen::Vector3d m = Eigen::Vector3d::Zero(), all = Eigen::Vector3d::Zero();
-  std::size_t count = 0;
-  for (std::size_t k = r.begin; k < r.end; ++k) {
-    all += s[k].gyro_radps;
-    if (still[k]) {
-      m += s[k].gyro_radps;
-      ++count;
-    }
-  }
-  return count >= 10 ? Eigen::Vector3d(m / static_cast<double>(count))
-                     : Eigen::Vector3d(all / static_cast<double>(r.size()));
+  return meanGyro(s, still, std::vector<SampleInterval>{r});
 }
 
 Eigen::Vector3d meanAccel(const std::vector<ImuMeasurement>& s, const std::vector<bool>& still,
                           const SampleInterval& r) {
-  Eigen::Vector3d m = Eigen::Vector3d::Zero(), all = Eigen::Vector3d::Zero();
-  std::size_t count = 0;
-  for (std::size_t k = r.begin; k < r.end; ++k) {
-    all += s[k].accel_mps2;
-    if (still[k]) {
-      m += s[k].accel_mps2;
-      ++count;
-    }
-  }
-  return count >= 10 ? Eigen::Vector3d(m / static_cast<double>(count))
-                     : Eigen::Vector3d(all / static_cast<double>(r.size()));
+  return meanOverRests(still, {r}, [&](std::size_t k) { return s[k].accel_mps2; });
 }
 
 /// Mean specific force of a rest rotated into the world by the attitude `q` (over its still
@@ -59,18 +63,7 @@ Eigen::Vector3d meanAccel(const std::vector<ImuMeasurement>& s, const std::vecto
 Eigen::Vector3d meanWorldAccel(const std::vector<ImuMeasurement>& s,
                                const std::vector<Eigen::Quaterniond>& q,
                                const std::vector<bool>& still, const SampleInterval& r) {
-  Eigen::Vector3d m = Eigen::Vector3d::Zero(), all = Eigen::Vector3d::Zero();
-  std::size_t count = 0;
-  for (std::size_t k = r.begin; k < r.end; ++k) {
-    const Eigen::Vector3d a = q[k] * s[k].accel_mps2;
-    all += a;
-    if (still[k]) {
-      m += a;
-      ++count;
-    }
-  }
-  return count >= 10 ? Eigen::Vector3d(m / static_cast<double>(count))
-                     : Eigen::Vector3d(all / static_cast<double>(r.size()));
+  return meanOverRests(still, {r}, [&](std::size_t k) { return Eigen::Vector3d(q[k] * s[k].accel_mps2); });
 }
 
 /// Interpolate between two corrections: C0 Exp(u Log(C0⁻¹ C1)), u in [0, 1].
@@ -84,7 +77,7 @@ Eigen::Quaterniond blend(const Eigen::Quaterniond& c0, const Eigen::Quaterniond&
 FusionQuality FusionResult::quality() const {
   if (flags & (kNoFinalRest | kUnconstrained)) return FusionQuality::kUnconstrained;
   if (flags & (kGapInMotion | kAccelSaturated | kGyroSaturated | kInvalidSamplesDropped |
-               kClockJumpDropped | kLongMotion))
+               kClockJumpDropped | kLongMotion | kShortEndRest | kShortCalibrationRest))
     return FusionQuality::kDegraded;
   return FusionQuality::kGood;
 }
@@ -118,9 +111,11 @@ std::vector<std::string> describeFlags(uint32_t f) {
   if (f & kUnconstrained) d.push_back("naive double integration (no rest constraints)");
   if (f & kQuietMotionKept)
     d.push_back("a quiet run was kept as motion: the speed on entry was too high for a rest");
-  if (f & kShortEndRest) d.push_back("the final rest is shorter than min_bias_rest_s");
+  if (f & kShortEndRest) d.push_back("the final rest is shorter than pass_end.final_rest_s");
   if (f & kNoMagneticHeading)
     d.push_back("no valid magnetometer field at the calibration rest: heading from the sensor x axis");
+  if (f & kShortCalibrationRest)
+    d.push_back("the calibration rest is shorter than rest_detector.min_calibration_rest_s: gyro bias suspect");
   return d;
 }
 
@@ -152,31 +147,46 @@ FusionResult TrajectoryFusion::compute(const ComputeOptions& options) const {
     throw FusionError("fusion: only " + std::to_string(all.size()) + " usable samples of " +
                       std::to_string(res.input.received) + " received; need a calibration rest");
 
-  // 1. Quiet runs and the calibration rest.
+  // 1. Quiet runs and the calibration rest: the first group of quiet runs that are only
+  //    twitches apart (motions shorter than min_motion_s) and last min_initial_rest_s together.
   const RestDetector detector(config_.rest, config_.nominal_gravity_mps2);
   const std::vector<SampleInterval> quiet_all = detector.detect(all);
-  const SampleInterval* calib = nullptr;
-  double longest = 0.0;
-  for (const auto& q : quiet_all) {
-    longest = std::max(longest, q.duration());
-    if (!calib && q.duration() >= config_.rest.min_initial_rest_s) calib = &q;
+  std::size_t calib_first = quiet_all.size(), calib_count = 0;  // the group; shrunk in step 3
+  double calib_s = 0.0, longest = 0.0;
+  for (std::size_t i = 0; i < quiet_all.size() && calib_first == quiet_all.size();) {
+    std::size_t j = i + 1;
+    double total = quiet_all[i].duration();
+    for (; j < quiet_all.size() && quiet_all[j].start_s - quiet_all[j - 1].end_s < config_.rest.min_motion_s; ++j)
+      total += quiet_all[j].duration();
+    longest = std::max(longest, total);
+    if (total >= config_.rest.min_initial_rest_s) {
+      calib_first = i;
+      calib_count = j - i;
+      calib_s = total;
+    }
+    i = j;
   }
-  if (!calib)
+  if (calib_first == quiet_all.size())
     throw FusionError("fusion: no rest of at least rest_detector.min_initial_rest_s = " +
                       fmt(config_.rest.min_initial_rest_s) + " s in " +
                       fmt(all.back().time_s - all.front().time_s) +
                       " s of data (longest quiet run " + fmt(longest) +
                       " s): cannot estimate the gyro bias and gravity");
-  const std::size_t s0 = calib->begin;
+  const std::size_t s0 = quiet_all[calib_first].begin;
   if (s0 > 0) flags |= kLeadingMotionDropped;
   const std::vector<ImuMeasurement> s(all.begin() + static_cast<std::ptrdiff_t>(s0), all.end());
   const std::size_t n = s.size();
   std::vector<SampleInterval> quiet;
-  for (const auto& q : quiet_all)
-    if (q.begin >= s0) quiet.push_back({q.begin - s0, q.end - s0, q.start_s, q.end_s});
+  for (std::size_t i = calib_first; i < quiet_all.size(); ++i) {
+    const auto& q = quiet_all[i];
+    quiet.push_back({q.begin - s0, q.end - s0, q.start_s, q.end_s});
+  }
+  std::vector<SampleInterval> calibration(quiet.begin(), quiet.begin() + static_cast<std::ptrdiff_t>(calib_count));
 
-  // 2. Calibration from the first rest, over its samples that are also still by the strict
-  //    calibration gyro threshold (a lax detector for a foot must not learn rotation as bias).
+  // 2. Calibration over the still samples of the calibration rest (also still by the strict
+  //    calibration gyro threshold: a lax detector for a foot must not learn rotation as bias).
+  //    The bias is a sensor-frame quantity, so the runs pool even if a twitch turned the
+  //    sensor; |g| is the sample-weighted mean of each run's |mean specific force|.
   const SampleInterval& r0 = quiet.front();
   std::vector<bool> still;
   {
@@ -185,15 +195,25 @@ FusionResult TrajectoryFusion::compute(const ComputeOptions& options) const {
         std::min(strict.gyro_threshold_radps, config_.rest.calibration_gyro_threshold_radps);
     still = RestDetector(strict, config_.nominal_gravity_mps2).quietMask(s);
   }
-  const Eigen::Vector3d b0 = meanGyro(s, still, r0);
-  const Eigen::Vector3d a0 = meanAccel(s, still, r0);
-  const double g = a0.norm();
-  res.gyro_bias_radps = b0;
-  res.gravity_mps2 = g;
+  Eigen::Vector3d b0;
+  double g = 0.0;
+  const auto calibrate = [&] {
+    b0 = meanGyro(s, still, calibration);
+    double weight = 0.0;
+    g = 0.0;
+    for (const auto& r : calibration) {
+      g += static_cast<double>(r.size()) * meanAccel(s, still, r).norm();
+      weight += static_cast<double>(r.size());
+    }
+    g /= weight;
+  };
+  calibrate();  // over the whole group; again in step 3 if a run of it is not a rest
   const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
   const bool constrained = options.use_rest_constraints;
-  const Eigen::Vector3d b_const =
-      config_.attitude.gyro_bias == GyroBiasModel::kNone ? Eigen::Vector3d::Zero() : b0;
+  const auto biasModelled = [&] {
+    return config_.attitude.gyro_bias == GyroBiasModel::kNone ? Eigen::Vector3d::Zero() : b0;
+  };
+  Eigen::Vector3d b_const = biasModelled();
   // Initial alignment from the mean specific force of the calibration rest, each sample
   // first rotated to the rest's first sample by the gyro, so a slight turn during the rest
   // does not tilt the alignment.
@@ -253,18 +273,37 @@ FusionResult TrajectoryFusion::compute(const ComputeOptions& options) const {
         cur = c.end - 1;
       } else {
         flags |= kQuietMotionKept;
+        // the calibration rest ends at the first of its runs that is not a rest (the runs
+        // before it are all rests, so rests[0..calib_count) = calibration)
+        if (i < calib_count) {
+          calib_count = i;
+          calibration.resize(calib_count);
+        }
       }
     }
   } else {
     flags |= kUnconstrained;
+    calib_count = 1;
+    calibration.resize(1);
   }
+  calib_s = 0.0;
+  for (const auto& r : calibration) calib_s += r.duration();
+  calibrate();
+  b_const = biasModelled();
+  if (calib_s < config_.rest.min_calibration_rest_s) flags |= kShortCalibrationRest;
+  res.calibration_rests = calib_count;
+  res.calibration_rest_s = calib_s;
+  res.gyro_bias_radps = b0;
+  res.gravity_mps2 = g;
 
   // 4. Gyro bias per sample.
   std::vector<Eigen::Vector3d> bias(n, b_const);
   if (constrained && config_.attitude.gyro_bias == GyroBiasModel::kPerRest) {
     std::vector<std::pair<SampleInterval, Eigen::Vector3d>> anchors;
     for (std::size_t i = 0; i < rests.size(); ++i)
-      if (i == 0 || rests[i].duration() >= config_.attitude.min_bias_rest_s)
+      if (i < calib_count)
+        anchors.emplace_back(rests[i], b0);  // the calibration rest's pooled bias
+      else if (rests[i].duration() >= config_.attitude.min_bias_rest_s)
         anchors.emplace_back(rests[i], meanGyro(s, still, rests[i]));
     for (std::size_t j = 0; j < anchors.size(); ++j) {
       const auto& [r, b] = anchors[j];
@@ -404,7 +443,7 @@ FusionResult TrajectoryFusion::compute(const ComputeOptions& options) const {
     if (e > b) res.motions.push_back({b, e, s[b].time_s, s[e - 1].time_s});
   }
   if (rests.back().end < n) flags |= kNoFinalRest;
-  if (rests.size() > 1 && rests.back().duration() < config_.attitude.min_bias_rest_s)
+  if (rests.size() > 1 && rests.back().duration() < config_.pass_end.final_rest_s)
     flags |= kShortEndRest;
   for (const auto& m : res.motions) {
     const double t_prev = s[m.begin > 0 ? m.begin - 1 : 0].time_s;

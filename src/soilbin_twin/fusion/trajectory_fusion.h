@@ -39,14 +39,16 @@ enum QualityFlag : uint32_t {
   kEndPositionApplied = 1u << 10,  ///< a known end position was imposed (informational)
   kUnconstrained = 1u << 11,       ///< naive integration was requested (no rest constraints)
   kQuietMotionKept = 1u << 12,     ///< a quiet run was kept as motion: speed too high for rest
-  kShortEndRest = 1u << 13,        ///< final rest shorter than min_bias_rest_s (informational)
+  kShortEndRest = 1u << 13,        ///< final rest shorter than pass_end.final_rest_s
   kNoMagneticHeading = 1u << 14,   ///< magnetometer asked for but no valid field at the rest
+  kShortCalibrationRest = 1u << 15,///< calibration rest shorter than min_calibration_rest_s
 };
 
 /// Overall verdict derived from the flags.
 enum class FusionQuality {
   kGood,           ///< rest → motion → rest, clean input
-  kDegraded,       ///< result usable, but saturation, gaps in motion, dropped samples or a long motion
+  kDegraded,       ///< result usable, but saturation, gaps in motion, dropped samples, a long
+                   ///< motion, or a calibration or final rest too short to trust
   kUnconstrained,  ///< no final rest (or naive): velocity drift not removed, error grows fast
 };
 
@@ -65,6 +67,10 @@ struct FusionResult {
   std::vector<TrajectoryPoint> points;  ///< from the start of the calibration rest on
   std::vector<SampleInterval> rests;    ///< accepted rests (indices into `points`)
   std::vector<SampleInterval> motions;  ///< the runs between rests (and after the last one)
+  /// Quiet runs pooled into the calibration rest (`rests[0..calibration_rests)`): the first
+  /// ones, separated by twitches shorter than rest_detector.min_motion_s.
+  std::size_t calibration_rests = 1;
+  double calibration_rest_s = 0.0;  ///< total duration of those runs [s]
   Eigen::Vector3d gyro_bias_radps = Eigen::Vector3d::Zero();  ///< calibration-rest bias
   double gravity_mps2 = 0.0;  ///< |mean accel| over the calibration rest [m/s²]
   /// Turn about z applied to put the horizontal magnetic field on +y (before
@@ -102,9 +108,11 @@ struct ComputeOptions {
 
 /// Rest → motion → rest trajectory of the IMU (issue #3, FUSION.md §5):
 ///  1. input checks and sorting (SampleBuffer);
-///  2. quiet runs (RestDetector); the first run of at least min_initial_rest_s is the
-///     calibration rest: its mean gyro is the bias, its mean specific force gives |g| and the
-///     initial tilt; heading from the sensor x axis, or from the magnetometer if enabled;
+///  2. quiet runs (RestDetector); the calibration rest is the first group of quiet runs that
+///     are only twitches apart (motions shorter than min_motion_s) and last at least
+///     min_initial_rest_s together: the mean gyro over their still samples is the bias, their
+///     mean specific force gives |g|; the first run gives the initial tilt; heading from the
+///     sensor x axis, or from the magnetometer if enabled;
 ///  3. later quiet runs are rests only if the dead-reckoned speed on entry is low and the
 ///     accelerometer agrees with the gyro attitude (or they are long), so a slow steady drag
 ///     is not taken for a rest;

@@ -266,6 +266,58 @@ TEST(FusionTrajectory, ProvisionalResultWhileMovingIsFlaggedUnconstrained) {
   EXPECT_LT((r.points.back().position_m - tf[imu.size() - 1]).norm(), 2e-3);
 }
 
+/// A 0.6 s rest, a 0.24 s twitch (1 mm, a 0.05 rad wobble, slow onset), a 1.0 s rest, then a
+/// pass (2.5 s drag, 2 s rest), with a constant gyro bias and white gyro noise (BNO055-like,
+/// 0.17 °/s per sample at 150 Hz).
+std::vector<ImuMeasurement> twitchThenPass(const Eigen::Vector3d& bias_radps, std::vector<testdata::TruthSample>* pass) {
+  testdata::PassSpec twitch;
+  twitch.rest_before_s = 0.6;
+  twitch.motion_s = 0.24;
+  twitch.rest_after_s = 0.0;
+  twitch.displacement_m = {0.001, 0.0, 0.0};
+  twitch.lift_peak_m = 0.0;
+  twitch.turn_rad = 0.0;
+  twitch.wobble_rad = 0.05;
+  testdata::PassSpec main;
+  main.rest_before_s = 1.0;
+  auto imu = testdata::idealImu(testdata::generatePass(twitch));
+  *pass = testdata::generatePass(main);
+  const double t0 = imu.back().time_s + 1.0 / 150.0;
+  for (auto m : testdata::idealImu(*pass)) {
+    m.time_s += t0;
+    imu.push_back(m);
+  }
+  std::mt19937 rng(11);
+  std::normal_distribution<double> noise(0.0, 0.003);
+  for (auto& m : imu) m.gyro_radps += bias_radps + Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
+  return imu;
+}
+
+TEST(FusionTrajectory, ATwitchDoesNotCutTheCalibrationRestShort) {
+  const Eigen::Vector3d bias(0.004, -0.006, 0.003);  // about 0.25-0.35 °/s per axis
+  std::vector<testdata::TruthSample> pass;
+  const auto imu = twitchThenPass(bias, &pass);
+  FusionConfig pooled = exactConfig(), first_only = exactConfig();
+  first_only.rest.min_motion_s = 0.0;  // every motion ends the calibration rest
+  const auto r = TrajectoryFusion::fuse(imu, pooled);
+  const auto r1 = TrajectoryFusion::fuse(imu, first_only);
+  EXPECT_EQ(r.calibration_rests, 2u);
+  EXPECT_EQ(r1.calibration_rests, 1u);
+  EXPECT_GT(r.calibration_rest_s, 1.3);
+  EXPECT_FALSE(r.has(kShortCalibrationRest));
+  EXPECT_TRUE(r1.has(kShortCalibrationRest)) << "a 0.6 s calibration rest is below min_calibration_rest_s";
+  EXPECT_EQ(r.quality(), FusionQuality::kGood);
+  EXPECT_EQ(r1.quality(), FusionQuality::kDegraded);
+  const double e_pooled = (r.gyro_bias_radps - bias).norm(), e_first = (r1.gyro_bias_radps - bias).norm();
+  std::printf("gyro bias error: pooled rests %.4f deg/s, first rest only %.4f deg/s\n", e_pooled * 180 / M_PI,
+              e_first * 180 / M_PI);
+  EXPECT_LT(e_pooled, e_first);
+  EXPECT_LT(e_pooled, 0.0006);  // 0.034 °/s
+  // the pass after the twitch: its displacement as the truth's
+  const Eigen::Vector3d truth = testdata::truthInFusionFrame(pass).back();
+  EXPECT_LT((r.displacement() - truth).norm(), 0.03 * 0.8);
+}
+
 TEST(FusionTrajectory, NoRestIsAClearError) {
   std::vector<ImuMeasurement> s;
   for (int k = 0; k < 600; ++k) {
