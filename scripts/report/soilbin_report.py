@@ -33,6 +33,13 @@ PAPER_ROWS = [  # (metric name, Table 4 row label)
     ("max_deviation", "max deviation [%]"),
     ("average_deviation", "average deviation [%]"),
 ]
+# Beside the paper's one-sided trajectory metric (simulated points to the measured path), which
+# is blind to a simulated path much shorter than the measured one; not part of Table 4.
+TRAJECTORY_ROWS = [
+    ("trajectory_mean_deviation", "simulated to measured path (the paper's metric) [%]"),
+    ("trajectory_reverse_deviation", "measured to simulated path [%]"),
+    ("trajectory_end_error", "end-point displacement error [%]"),
+]
 MEASURED_COLOUR = "black"
 VERSION_COLOURS = plt.get_cmap("tab10").colors
 GROUPS = ["hp_cpr", "sweep", "vp_cpr", "trajectory"]
@@ -162,6 +169,10 @@ def load_signals(path, role):
     if len(cx) not in (0, len(rows)):
         raise ReportError(path, f"trajectory: cart_x_m has {len(cx)} values but position_m has {len(rows)}")
     s["trajectory"] = np.array(rows, dtype=float).reshape(-1, 3)
+    left_out = t.get("left_out", [])
+    if not isinstance(left_out, list) or not all(isinstance(r, str) for r in left_out):
+        raise ReportError(path, f"trajectory.left_out: expected a list of reasons, got {short(left_out)}")
+    s["trajectory_left_out"] = left_out
     return s
 
 
@@ -389,7 +400,22 @@ def fig_vp(run, out_dir, written):
     return save(fig, out_dir, "vp_cpr.png", written), note
 
 
+def trajectory_left_out_note(run):
+    """Why the measured trajectory is not in the comparison, or None."""
+    reasons = run["measured"].get("trajectory_left_out", [])
+    if not reasons:
+        return None
+    return ("The measured sensor trajectory is left out of the comparison (residual, attribution and "
+            "metrics): " + "; ".join(reasons) + ".")
+
+
 def fig_trajectory(run, out_dir, written):
+    png, note = fig_trajectory_plot(run, out_dir, written)
+    left_out = trajectory_left_out_note(run)
+    return png, " ".join(n for n in (left_out, note) if n) or None
+
+
+def fig_trajectory_plot(run, out_dir, written):
     sets = [(measured_label(run), MEASURED_COLOUR, run["measured"]["trajectory"], 2.2)]
     sets += [(legend_label(v), v["colour"], v["signals"]["trajectory"], 1.3) for v in run["versions"]]
     present = [s for s in sets if len(s[2]) >= 2]
@@ -419,18 +445,20 @@ def table4_detail(name, m):
         return f"steady mean {fmt_value(m['measured'])} / {fmt_value(m['simulated'])} {m['unit']}"
     if name == "vertical_cpr_correlation_error":
         return f"r = {m['simulated']:.4f}"
-    if name == "trajectory_mean_deviation":
+    if name in ("trajectory_mean_deviation", "trajectory_reverse_deviation"):
         return f"path {fmt_value(m['measured'])} / {fmt_value(m['simulated'])} {m['unit']}"
+    if name == "trajectory_end_error":
+        return f"end displacement {fmt_value(m['measured'])} / {fmt_value(m['simulated'])} {m['unit']}"
     return ""
 
 
-def table4(run):
-    """(HTML table, text table) of the paper's Table 4 per version."""
+def table4(run, rows_spec=PAPER_ROWS, note=None):
+    """(HTML table, text table) of the paper's Table 4 (or of `rows_spec`) per version."""
     vs = run["versions"]
     head = "".join(f"<th>{html.escape(v['id'])}<br><small>{html.escape(v['description'])}</small></th>"
                    for v in vs)
     rows, text_rows = [], []
-    for name, label in PAPER_ROWS:
+    for name, label in rows_spec:
         cells, trow = [], [label]
         for v in vs:
             m = v["metrics"].get(name)
@@ -446,9 +474,10 @@ def table4(run):
             trow.append(f"{m['error']:.2f}")
         rows.append(f"<tr><th class='row'>{html.escape(label)}</th>{''.join(cells)}</tr>")
         text_rows.append(trow)
+    note = note or ("Error in %; under it measured / simulated (the steady-window means, the "
+                    "correlation coefficient r of the mean CPR-depth curves, the path lengths).")
     table = (f"<table class='t4'><tr><th>metric</th>{head}</tr>{''.join(rows)}</table>"
-             "<p class='note'>Error in %; under it measured / simulated (the steady-window means, the "
-             "correlation coefficient r of the mean CPR-depth curves, the path lengths).</p>")
+             f"<p class='note'>{html.escape(note)}</p>")
     header = ["metric [%]"] + [v["id"] for v in vs]
     widths = [max(len(r[i]) for r in text_rows + [header]) for i in range(len(header))]
     line = lambda r: "  ".join(c.ljust(w) if i == 0 else c.rjust(w)  # noqa: E731
@@ -678,6 +707,13 @@ def write_report(run, run_dir, out_dir):
     body.append(section("Vertical CPR vs depth", figure_parts(fig_vp(run, out_dir, written))))
     body.append(section("Displacement-sensor trajectory", figure_parts(fig_trajectory(run, out_dir, written))))
     body.append(section("Deviations (Table 4 analogue)", [t4_html]))
+    traj_html, _ = table4(run, TRAJECTORY_ROWS,
+                          "Error in % of the measured path length; under it measured / simulated. The paper's "
+                          "metric is one-sided: a simulated path much shorter than the measured one reads near 0 "
+                          "there, the other two rows see it.")
+    left_out = trajectory_left_out_note(run)
+    body.append(section("Trajectory error, both ways",
+                        [traj_html] + ([f"<p class='note'>{html.escape(left_out)}</p>"] if left_out else [])))
     body.append(section("Where it fails: resolved residuals",
                         figure_parts(fig_residual_map(run, out_dir, written))
                         + figure_parts(fig_residual_bars(run, out_dir, written))))
@@ -712,6 +748,8 @@ def main(argv=None):
         return 2
     for n in run["notes"]:
         print(f"note: {n}", file=sys.stderr)
+    if trajectory_left_out_note(run):
+        print(f"note: {trajectory_left_out_note(run)}", file=sys.stderr)
     print("Deviations of the model versions from the measurement (Table 4 analogue):")
     print(t4_text)
     print(f"{len(written)} figures: {', '.join(written)}")

@@ -213,6 +213,24 @@ class ReportSkipsAbsentSignals(unittest.TestCase):
             self.assertFalse(os.path.exists(os.path.join(out, "sweep_force.png")))
             self.assertTrue(os.path.exists(os.path.join(out, "hp_cpr.png")))
 
+    def test_a_left_out_trajectory_is_said_where_the_trajectory_is_shown(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            write_run(os.path.join(tmp, "run"))
+            measured = os.path.join(tmp, "run", "signals", "measured.yaml")
+            text = read(measured)
+            text = text[:text.index("trajectory:")] + (
+                'trajectory:\n  cart_x_m: []\n  position_m: []\n'
+                '  left_out: ["no final rest: the recording ends moving, end velocity is unconstrained"]\n')
+            with open(measured, "w") as f:
+                f.write(text)
+            r = run_report(os.path.join(tmp, "run"))
+            self.assertEqual(r.returncode, 0, r.stderr)
+            html = read(os.path.join(tmp, "run", "report", "index.html"))
+            self.assertIn("The measured sensor trajectory is left out of the comparison", html)
+            self.assertIn("no final rest: the recording ends moving", html)
+            self.assertIn("Trajectory error, both ways", html)
+            self.assertIn("left out of the comparison", r.stderr)
+
 
 class BadInputIsAClearError(unittest.TestCase):
     def setUp(self):

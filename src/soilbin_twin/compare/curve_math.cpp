@@ -125,14 +125,37 @@ double distanceToPolyline(const Eigen::Vector3d& p, const std::vector<Eigen::Vec
   return best;
 }
 
-double trajectoryMeanDeviationPct(const std::vector<Eigen::Vector3d>& measured,
-                                  const std::vector<Eigen::Vector3d>& simulated) {
-  if (simulated.empty()) throw std::invalid_argument("trajectory deviation: empty simulated path");
+namespace {
+
+/// Mean distance of `points` to the polyline `path` over the length of `measured` [%].
+double meanDistancePct(const std::vector<Eigen::Vector3d>& points, const std::vector<Eigen::Vector3d>& path,
+                       const std::vector<Eigen::Vector3d>& measured) {
+  if (points.empty() || path.empty()) throw std::invalid_argument("trajectory deviation: empty path");
   const double L = pathLength(measured);
   if (!(L > 0.0)) throw std::invalid_argument("trajectory deviation: measured path has zero length");
   double sum = 0.0;
-  for (const auto& p : simulated) sum += distanceToPolyline(p, measured);
-  return 100.0 * sum / static_cast<double>(simulated.size()) / L;
+  for (const auto& p : points) sum += distanceToPolyline(p, path);
+  return 100.0 * sum / static_cast<double>(points.size()) / L;
+}
+
+}  // namespace
+
+double trajectoryMeanDeviationPct(const std::vector<Eigen::Vector3d>& measured,
+                                  const std::vector<Eigen::Vector3d>& simulated) {
+  return meanDistancePct(simulated, measured, measured);
+}
+
+double trajectoryReverseDeviationPct(const std::vector<Eigen::Vector3d>& measured,
+                                     const std::vector<Eigen::Vector3d>& simulated) {
+  return meanDistancePct(measured, simulated, measured);
+}
+
+double trajectoryEndErrorPct(const std::vector<Eigen::Vector3d>& measured,
+                             const std::vector<Eigen::Vector3d>& simulated) {
+  if (measured.empty() || simulated.empty()) throw std::invalid_argument("trajectory end error: empty path");
+  const double L = pathLength(measured);
+  if (!(L > 0.0)) throw std::invalid_argument("trajectory end error: measured path has zero length");
+  return 100.0 * (simulated.back() - measured.back()).norm() / L;
 }
 
 }  // namespace soilbin_twin::compare

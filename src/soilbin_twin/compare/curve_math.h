@@ -56,4 +56,16 @@ double distanceToPolyline(const Eigen::Vector3d& p, const std::vector<Eigen::Vec
 double trajectoryMeanDeviationPct(const std::vector<Eigen::Vector3d>& measured,
                                   const std::vector<Eigen::Vector3d>& simulated);
 
+/// The reverse of trajectoryMeanDeviationPct: mean over the measured points of the distance to
+/// the nearest point of the simulated path, divided by the measured path length [%]. The
+/// paper's metric is blind to a simulated path much shorter than the measured one (every
+/// simulated point lies near the measured path); this one is not.
+double trajectoryReverseDeviationPct(const std::vector<Eigen::Vector3d>& measured,
+                                     const std::vector<Eigen::Vector3d>& simulated);
+
+/// Distance between the end points of two paths that start at the same point (the displacement
+/// error at the end), divided by the measured path length [%].
+double trajectoryEndErrorPct(const std::vector<Eigen::Vector3d>& measured,
+                             const std::vector<Eigen::Vector3d>& simulated);
+
 }  // namespace soilbin_twin::compare

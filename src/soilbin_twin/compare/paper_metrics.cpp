@@ -123,6 +123,12 @@ PaperMetrics computePaperMetrics(const PassSignals& measured, const PassSignals&
     m.metrics.push_back({"trajectory_mean_deviation", L, pathLength(simulated.sensor_position_m),
                          *m.trajectory_mean_deviation_pct, "m", "whole"});
     table.push_back(*m.trajectory_mean_deviation_pct);
+    m.trajectory_reverse_deviation_pct = trajectoryReverseDeviationPct(measured.sensor_position_m, aligned);
+    m.metrics.push_back({"trajectory_reverse_deviation", L, pathLength(simulated.sensor_position_m),
+                         *m.trajectory_reverse_deviation_pct, "m", "whole"});
+    m.trajectory_end_error_pct = trajectoryEndErrorPct(measured.sensor_position_m, aligned);
+    m.metrics.push_back({"trajectory_end_error", (measured.sensor_position_m.back() - measured.sensor_position_m.front()).norm(),
+                         (aligned.back() - aligned.front()).norm(), *m.trajectory_end_error_pct, "m", "whole"});
   }
   if (table.empty())
     throw std::invalid_argument("computePaperMetrics: measurement and twin share no signal");

@@ -24,6 +24,10 @@ struct PaperMetrics {
   /// measured path length [%] (paper §2.7), the simulated path shifted to start where the
   /// measured one starts.
   std::optional<double> trajectory_mean_deviation_pct;
+  /// Beside it, not in Table 4: the same distance from the measured path to the simulated one
+  /// (the paper's metric reads near 0 for a simulated path much shorter than the measured one)
+  /// and the end-point displacement error, both over the measured path length [%].
+  std::optional<double> trajectory_reverse_deviation_pct, trajectory_end_error_pct;
   /// Max and average of the metrics present [%] (Table 4 rows 5 and 6; the average per
   /// CompareConfig::table4_average).
   double max_deviation_pct = 0.0;
@@ -35,7 +39,8 @@ struct PaperMetrics {
 
   /// The same figures as a flat list (names: horizontal_cpr_rel_error,
   /// sweep_force_rel_error, vertical_cpr_correlation_error, trajectory_mean_deviation,
-  /// max_deviation, average_deviation, horizontal_cpr_l2, sweep_force_l2, vertical_cpr_l2).
+  /// max_deviation, average_deviation, horizontal_cpr_l2, sweep_force_l2, vertical_cpr_l2,
+  /// trajectory_reverse_deviation, trajectory_end_error).
   std::vector<Metric> metrics;
 };
 

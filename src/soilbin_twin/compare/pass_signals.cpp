@@ -166,6 +166,8 @@ std::string PassSignals::toYaml(const std::string& label, const std::string& des
   emitList(e, "cart_x_m", sensor_cart_x_m);
   e << YAML::Key << "position_m" << YAML::Value << YAML::BeginSeq;
   for (const auto& p : sensor_position_m) e << YAML::Flow << YAML::BeginSeq << p.x() << p.y() << p.z() << YAML::EndSeq;
+  e << YAML::EndSeq << YAML::Key << "left_out" << YAML::Value << YAML::BeginSeq;
+  for (const auto& r : trajectory_left_out) e << YAML::DoubleQuoted << r;
   e << YAML::EndSeq << YAML::EndMap << YAML::EndMap;
   return std::string(e.c_str()) + "\n";
 }

@@ -28,6 +28,11 @@ struct PassSignals {
   std::vector<VpCurve> vp;          ///< vertical penetrometer pushes
   std::vector<double> sensor_cart_x_m;              ///< HP position at each sensor sample [m]
   std::vector<Eigen::Vector3d> sensor_position_m;   ///< displacement-sensor centre [m]
+  /// Why a measured sensor trajectory is not in these signals (one sentence each: the
+  /// fusion's doubts, or that the pass has none); empty when it is, or for a twin run. The
+  /// comparison then leaves the trajectory out, and the terminal, the report and
+  /// /twin/metrics say so.
+  std::vector<std::string> trajectory_left_out;
 
   bool hasHp() const { return hp_x_m.size() >= 2; }
   bool hasSweep() const { return sweep_x_m.size() >= 2; }
@@ -59,7 +64,7 @@ struct PassSignals {
   /// hp: {x_m: [...], cpr_pa: [...]}
   /// sweep: {x_m: [...], force_n: [...]}
   /// vp: [{x_m: 0.5, y_m: 0.0, depth_m: [...], cpr_pa: [...]}, ...]
-  /// trajectory: {cart_x_m: [...], position_m: [[x, y, z], ...]}
+  /// trajectory: {cart_x_m: [...], position_m: [[x, y, z], ...], left_out: ["reason", ...]}
   /// ```
   std::string toYaml(const std::string& label, const std::string& description) const;
   /// Writes toYaml() to `path`; throws std::runtime_error naming it when it cannot.

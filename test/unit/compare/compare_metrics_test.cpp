@@ -57,6 +57,37 @@ TEST(PaperMetrics, TrajectoryMeanDeviationHandValue) {
   EXPECT_THROW(trajectoryMeanDeviationPct({{0, 0, 0}, {0, 0, 0}}, sim), std::invalid_argument);
 }
 
+TEST(PaperMetrics, ReverseDeviationAndEndErrorSeeAShortSimulatedPath) {
+  // Measured: 0.1 m straight along x; simulated: only its first 10 mm. The paper's metric
+  // (simulated points to the measured path) is 0; the reverse (measured points to the
+  // simulated path) is the mean of the distances 0..90 mm = 45 mm = 45 % of the 0.1 m; the end
+  // error is 90 mm = 90 %.
+  std::vector<Vector3d> meas, sim;
+  for (int i = 0; i <= 100; ++i) meas.push_back({0.001 * i, 0, 0});
+  for (int i = 0; i <= 10; ++i) sim.push_back({0.001 * i, 0, 0});
+  EXPECT_NEAR(trajectoryMeanDeviationPct(meas, sim), 0.0, 1e-12);
+  double expected = 0.0;
+  for (int i = 0; i <= 100; ++i) expected += std::max(0.0, 0.001 * i - 0.01);
+  EXPECT_NEAR(trajectoryReverseDeviationPct(meas, sim), 100.0 * expected / 101.0 / 0.1, 1e-9);
+  EXPECT_NEAR(trajectoryEndErrorPct(meas, sim), 90.0, 1e-9);
+  EXPECT_THROW(trajectoryReverseDeviationPct({{0, 0, 0}, {0, 0, 0}}, sim), std::invalid_argument);
+  // The same through computePaperMetrics: both beside the paper's metric, outside Table 4.
+  PassSignals m, s;
+  for (std::size_t i = 0; i < meas.size(); ++i) {
+    m.sensor_cart_x_m.push_back(0.01 * i);
+    m.sensor_position_m.push_back(meas[i] + Vector3d(1.5, 0, -0.2));
+  }
+  for (std::size_t i = 0; i < sim.size(); ++i) {
+    s.sensor_cart_x_m.push_back(0.1 * i);
+    s.sensor_position_m.push_back(sim[i] + Vector3d(1.49, 0, -0.2));  // placed 10 mm off: aligned
+  }
+  const auto r = computePaperMetrics(m, s, CompareConfig{});
+  EXPECT_NEAR(*r.trajectory_mean_deviation_pct, 0.0, 1e-9);
+  EXPECT_NEAR(*r.trajectory_reverse_deviation_pct, 100.0 * expected / 101.0 / 0.1, 1e-9);
+  EXPECT_NEAR(*r.trajectory_end_error_pct, 90.0, 1e-9);
+  EXPECT_NEAR(r.average_deviation_pct, 0.0, 1e-9) << "Table 4 holds the paper's metric only";
+}
+
 TEST(PaperMetrics, Table4ReproducesThePaper) {
   // Paper Table 4, columns sphere 2900, clump 2900, clump 2000: the printed "average
   // deviation" equals the mean of the five rows above it (four metrics and the max).
