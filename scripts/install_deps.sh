@@ -11,11 +11,11 @@ PACKAGES=(
   ros-core-dev python3-rostest rosbash libtf2-ros-dev librviz-dev rviz
   libdiagnostic-msgs-dev libtopic-tools-dev
   python3-geometry-msgs python3-sensor-msgs python3-nav-msgs python3-visualization-msgs
-  python3-tf2-msgs python3-rosbag python3-diagnostic-msgs
+  python3-tf2-msgs python3-rosbag python3-diagnostic-msgs python3-std-srvs
   # hardware side
   liblcm-dev liblcm-bin iproute2
   # core libraries
-  libeigen3-dev libyaml-cpp-dev libnlopt-cxx-dev
+  libeigen3-dev libyaml-cpp-dev libnlopt-cxx-dev libcli11-dev
   # tests, benchmarks, screenshots, report
   libgtest-dev libgmock-dev libbenchmark-dev xvfb x11-apps imagemagick
   python3-matplotlib python3-numpy python3-yaml

@@ -47,6 +47,9 @@ for pass in "$@"; do
   else
     echo "  run_pass $pass"
     "$BIN/run_pass" $pass
+    # the recorder keeps the bag open until the sensor has rested (fusion.pass_end, at most
+    # max_wait_s after END): the next pass starts once it is closed
+    for i in $(seq 1 300); do compgen -G "$BAG_ABS/*.bag.active" > /dev/null || break; sleep 0.1; done
   fi
   sleep 2
 done

@@ -10,5 +10,5 @@ twin:
   tool_start_box_x_m: 0.02
   tool_end_margin_m: 0.06
   tool_depth_override_m: 0.075
-  output_period_s: 0.01
+  output_period_s: 0.002   # the sensor pose for the virtual bin's IMU (150 Hz) needs finer rows than the forces
   place_sensor: true

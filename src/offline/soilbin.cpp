@@ -1,8 +1,11 @@
 // SPDX-License-Identifier: MIT
-// soilbin: the headless command-line tool.
-//   soilbin summary BAG... [--truth RUN.yaml]   what a recorded pass holds, and how it
-//                                                compares with the truth run it was made from
+// soilbin: the headless command-line tool (`soilbin --help`, `soilbin SUBCOMMAND --help`).
+// Command lines are parsed by CLI11 (Debian's libcli11-dev): typed options, checked files,
+// a --help for each subcommand.
+#include <CLI/CLI.hpp>
+
 #include <algorithm>
+#include <filesystem>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -20,12 +23,14 @@
 #include "soilbin_twin/bridge/msg_conversion.h"
 #include "soilbin_twin/bridge/pass_bag.h"
 #include "soilbin_twin/core/truth_run.h"
+#include "soilbin_twin/fusion/pass_trajectory.h"
 #include "soilbin_twin/fusion/trajectory_fusion.h"
 #include "soilbin_twin/fusion/trajectory_metrics.h"
 #include "soilbin_twin/compare/compare_config.h"
 #include "soilbin_twin/compare/paper_metrics.h"
 #include "soilbin_twin/compare/pass_signals.h"
 #include "soilbin_twin/compare/diagnosis_loop.h"
+#include "soilbin_twin/twin/measured_pass.h"
 #include "soilbin_twin/twin/pass_set.h"
 #include "soilbin_twin/twin/twin_replay.h"
 
@@ -117,28 +122,26 @@ int summary(const std::vector<std::string>& bags, const std::string& truth_path)
 }
 
 int fuse(const std::string& bag, const std::string& config_path, const std::string& truth_path,
-         const std::string& end_position) {
+         const std::vector<double>& end_position) {
   namespace fu = soilbin_twin::fusion;
   const auto config = fu::FusionConfig::loadFile(config_path);
   const PassRecord rec = soilbin_twin::bridge::readPassBag(bag);
   const auto [start, end] = rec.passBounds();
-  std::vector<fu::ImuMeasurement> samples;
-  for (const auto& s : rec.imu)
-    if (s.time_s >= start.time_s && s.time_s <= end.time_s) samples.push_back(soilbin_twin::bridge::toImuMeasurement(s));
   fu::ComputeOptions options;
-  if (!end_position.empty()) {
-    double x, y, z;
-    if (std::sscanf(end_position.c_str(), "%lf,%lf,%lf", &x, &y, &z) != 3)
-      throw std::runtime_error("--end-position-m '" + end_position + "' must be X,Y,Z in metres");
-    options.end_position_m = Eigen::Vector3d(x, y, z);
-  }
+  if (!end_position.empty()) options.end_position_m = Eigen::Vector3d(end_position[0], end_position[1], end_position[2]);
+  const auto samples = fu::passImuSamples(rec);
+  if (samples.empty()) throw std::runtime_error(bag + ": no IMU samples (topic /sensor/imu/data_raw)");
   const auto r = fu::TrajectoryFusion::fuse(samples, config, options);
   const auto p = r.positions();
   const Eigen::Vector3d d = r.displacement();
-  std::printf("%s: pass %d, %zu IMU samples in the pass, %zu rests, %zu motions\n", bag.c_str(), start.pass_id,
-              samples.size(), r.rests.size(), r.motions.size());
-  std::printf("  quality %s; gyro bias (%.4f, %.4f, %.4f) rad/s; |g| %.4f m/s^2\n",
+  const double after_end_s = samples.back().time_s - end.time_s;
+  std::printf("%s: pass %d, %zu IMU samples (%.2f s before START to %.2f s after END, reason: %s), %zu rests, %zu motions\n",
+              bag.c_str(), start.pass_id, samples.size(), start.time_s - samples.front().time_s, after_end_s,
+              end.reason.c_str(), r.rests.size(), r.motions.size());
+  std::printf("  quality %s; calibration rest %.2f s (%zu quiet runs); final rest %.2f s (needed %.2f s); gyro bias "
+              "(%.4f, %.4f, %.4f) rad/s; |g| %.4f m/s^2\n",
               r.quality() == fu::FusionQuality::kGood ? "good" : r.quality() == fu::FusionQuality::kDegraded ? "degraded" : "unconstrained",
+              r.calibration_rest_s, r.calibration_rests, fu::trailingRestS(samples, config), config.pass_end.final_rest_s,
               r.gyro_bias_radps.x(), r.gyro_bias_radps.y(), r.gyro_bias_radps.z(), r.gravity_mps2);
   for (const auto& n : r.notes) std::printf("  note: %s\n", n.c_str());
   std::printf("  displacement (%.4f, %.4f, %.4f) m, path length %.4f m, end (%.4f, %.4f, %.4f) m\n", d.x(), d.y(), d.z(),
@@ -174,34 +177,29 @@ int twinCommand(const std::string& bag, const std::string& scenario, const std::
   return 0;
 }
 
-/// The measured signals of a horizontal pass (HP, sweep, the sensor trajectory fused from
-/// its IMU samples) and, optionally, a vertical pass (VP).
+/// The measured side of a comparison (twin::measuredPass, the one recipe), with a line on the
+/// terminal when the trajectory is left out.
 soilbin_twin::compare::PassSignals measuredSignals(const PassRecord& horizontal, const PassRecord* vertical,
                                                    const soilbin_twin::compare::CompareConfig& cfg,
-                                                   const std::string& fusion_path) {
-  namespace cmp = soilbin_twin::compare;
-  namespace fu = soilbin_twin::fusion;
-  auto measured = cmp::PassSignals::fromPassRecord(horizontal, cfg.hp_cone_area_m2, cfg.vp_cone_area_m2);
-  const auto [start, end] = horizontal.passBounds();
-  std::vector<fu::ImuMeasurement> samples;
-  for (const auto& s : horizontal.imu)
-    if (s.time_s >= start.time_s && s.time_s <= end.time_s) samples.push_back(soilbin_twin::bridge::toImuMeasurement(s));
-  if (!samples.empty()) {
-    const auto fused = fu::TrajectoryFusion::fuse(samples, fu::FusionConfig::loadFile(fusion_path));
-    std::vector<double> t;
-    for (const auto& p : fused.points) t.push_back(p.time_s);
-    measured.setTrajectory(horizontal, t, fused.positions());
+                                                   const std::string& fusion_path, bool require_trajectory) {
+  namespace tw = soilbin_twin::twin;
+  const auto fusion = soilbin_twin::fusion::FusionConfig::loadFile(fusion_path);
+  auto m = tw::measuredPass(horizontal, vertical, cfg, &fusion,
+                            require_trajectory ? tw::TrajectoryUse::kRequired : tw::TrajectoryUse::kIfTrusted);
+  if (!m.signals.trajectory_left_out.empty()) {
+    std::printf("the measured sensor trajectory of %s is left out of the comparison (--require-trajectory stops "
+                "instead):\n", horizontal.source.c_str());
+    for (const auto& r : m.signals.trajectory_left_out) std::printf("  %s\n", r.c_str());
   }
-  if (vertical) measured.vp = cmp::PassSignals::fromPassRecord(*vertical, cfg.hp_cone_area_m2, cfg.vp_cone_area_m2).vp;
-  return measured;
+  return m.signals;
 }
 
 int compareCommand(const std::string& bag, const std::string& twin_path, const std::string& config_path,
-                   const std::string& fusion_path) {
+                   const std::string& fusion_path, bool require_trajectory) {
   namespace cmp = soilbin_twin::compare;
   const auto cfg = cmp::CompareConfig::loadFile(config_path);
   const PassRecord rec = soilbin_twin::bridge::readPassBag(bag);
-  const auto measured = measuredSignals(rec, nullptr, cfg, fusion_path);
+  const auto measured = measuredSignals(rec, nullptr, cfg, fusion_path, require_trajectory);
   const auto twin = TruthRun::load(twin_path);
   const auto simulated = cmp::PassSignals::fromTruthRun(twin, cfg.hp_cone_area_m2, cfg.vp_cone_area_m2);
   const auto m = cmp::computePaperMetrics(measured, simulated, cfg);
@@ -255,7 +253,7 @@ int twinSetCommand(const std::string& bag, const std::string& vertical_bag, cons
 }
 
 int diagnoseCommand(const std::string& config_path, const std::string& horizontal_bag, const std::string& vertical_bag,
-                    const std::string& fusion_path, const std::string& out_dir) {
+                    const std::string& fusion_path, const std::string& out_dir, bool require_trajectory) {
   namespace cmp = soilbin_twin::compare;
   namespace tw = soilbin_twin::twin;
   const auto setup = cmp::DiagnosisSetup::loadFile(config_path);
@@ -263,7 +261,7 @@ int diagnoseCommand(const std::string& config_path, const std::string& horizonta
   const PassRecord h = soilbin_twin::bridge::readPassBag(horizontal_bag);
   std::optional<PassRecord> v;
   if (!vertical_bag.empty()) v = soilbin_twin::bridge::readPassBag(vertical_bag);
-  const auto measured = measuredSignals(h, v ? &*v : nullptr, setup.compare, fusion_path);
+  const auto measured = measuredSignals(h, v ? &*v : nullptr, setup.compare, fusion_path, require_trajectory);
   const auto t0 = std::chrono::steady_clock::now();
   auto say = [&](const std::string& s) {
     const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -296,111 +294,108 @@ int diagnoseCommand(const std::string& config_path, const std::string& horizonta
   return 0;
 }
 
-int usage() {
-  std::cerr << "usage: soilbin summary BAG... [--truth RUN.yaml]\n"
-               "       soilbin fuse BAG [--config FUSION.yaml] [--truth RUN.yaml] [--end-position-m X,Y,Z]\n"
-               "       soilbin twin BAG --scenario TWIN.yaml --out RUN.yaml\n"
-               "       soilbin twin BAG --set SET.yaml [--vertical VP_BAG] --out RUN.yaml [--seed N]\n"
-               "                    [--effect NAME:KEY=VALUE[,KEY=VALUE...]]...\n"
-               "       soilbin report RUN_DIR [--out DIR]\n"
-               "       soilbin diagnose --config DIAGNOSIS.yaml --horizontal BAG [--vertical VP_BAG]\n"
-               "                    [--fusion FUSION.yaml] --out RUN_DIR\n"
-               "       soilbin compare BAG --twin RUN.yaml [--config COMPARE.yaml] [--fusion FUSION.yaml]\n";
-  return 2;
+/// The output file's folder must exist before any DEM step: a run that cannot be saved is lost.
+void checkOutputFile(const std::string& path) {
+  const std::filesystem::path dir = std::filesystem::absolute(path).parent_path();
+  if (!std::filesystem::is_directory(dir))
+    throw std::runtime_error("--out '" + path + "': the folder " + dir.string() + " does not exist");
+  if (access(dir.c_str(), W_OK) != 0)
+    throw std::runtime_error("--out '" + path + "': the folder " + dir.string() + " is not writable");
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 2) return usage();
-  const std::string cmd = argv[1];
+  CLI::App app{"soilbin: the headless tool of soilbin_twin (bags, fusion, DEM twin, comparison, diagnosis)"};
+  app.require_subcommand(1);
+  app.set_help_all_flag("--help-all", "every subcommand's options");
+
+  std::vector<std::string> summary_bags;
+  std::string summary_truth;
+  auto* summary_cmd = app.add_subcommand("summary", "what recorded passes hold, against the truth run they were made from");
+  summary_cmd->add_option("bags", summary_bags, "recorded pass bags")->required()->check(CLI::ExistingFile);
+  summary_cmd->add_option("--truth", summary_truth, "truth run (YAML) the passes were recorded from")->check(CLI::ExistingFile);
+
+  std::string fuse_bag, fuse_config = "config/fusion.yaml", fuse_truth;
+  std::vector<double> fuse_end;
+  auto* fuse_cmd = app.add_subcommand("fuse", "the buried sensor's trajectory fused from a pass's IMU samples");
+  fuse_cmd->add_option("bag", fuse_bag, "recorded pass bag")->required()->check(CLI::ExistingFile);
+  fuse_cmd->add_option("--config", fuse_config, "fusion configuration (YAML, key fusion)")->capture_default_str()->check(CLI::ExistingFile);
+  fuse_cmd->add_option("--truth", fuse_truth, "truth run (YAML) to compare the trajectory with")->check(CLI::ExistingFile);
+  fuse_cmd->add_option("--end-position-m", fuse_end, "known end position X,Y,Z in the bin frame [m]")
+      ->expected(3)->delimiter(',');
+
+  std::string twin_bag, twin_scenario, twin_set, twin_vertical, twin_out;
+  uint64_t twin_seed = 0;
+  std::vector<std::string> twin_effects;
+  auto* twin_cmd = app.add_subcommand("twin", "replay a recorded pass (or a pass set) in the DEM twin");
+  twin_cmd->add_option("bag", twin_bag, "recorded (horizontal) pass bag")->required()->check(CLI::ExistingFile);
+  auto* scenario_opt = twin_cmd->add_option("--scenario", twin_scenario, "one-tool twin scenario (config/twin/*.yaml)")
+                           ->check(CLI::ExistingFile);
+  auto* set_opt = twin_cmd->add_option("--set", twin_set, "pass set (HP with the sensor, sweep, VP)")->check(CLI::ExistingFile);
+  scenario_opt->excludes(set_opt);
+  twin_cmd->add_option("--vertical", twin_vertical, "vertical (VP) pass bag, with --set")->needs(set_opt)->check(CLI::ExistingFile);
+  twin_cmd->add_option("--out", twin_out, "run record to write (YAML)")->required();
+  auto* seed_opt = twin_cmd->add_option("--seed", twin_seed, "bed seed, with --set (non-negative integer)")
+                       ->needs(set_opt)->check(CLI::NonNegativeNumber);
+  twin_cmd->add_option("--effect", twin_effects, "effect NAME:KEY=VALUE[,KEY=VALUE...], with --set; repeatable")->needs(set_opt);
+
+  std::string diag_config, diag_horizontal, diag_vertical, diag_fusion = "config/fusion.yaml", diag_out;
+  bool diag_require = false;
+  auto* diag_cmd = app.add_subcommand("diagnose", "find the missing effect of the twin, add it, calibrate it");
+  diag_cmd->add_option("--config", diag_config, "diagnosis configuration (config/diagnosis/*.yaml)")->required()->check(CLI::ExistingFile);
+  diag_cmd->add_option("--horizontal", diag_horizontal, "horizontal (HP + sweep) pass bag")->required()->check(CLI::ExistingFile);
+  diag_cmd->add_option("--vertical", diag_vertical, "vertical (VP) pass bag")->check(CLI::ExistingFile);
+  diag_cmd->add_option("--fusion", diag_fusion, "fusion configuration of the measured trajectory")->capture_default_str()->check(CLI::ExistingFile);
+  diag_cmd->add_option("--out", diag_out, "run directory")->required();
+  diag_cmd->add_flag("--require-trajectory", diag_require,
+                     "stop when the measured trajectory cannot be trusted (default: leave it out and say so)");
+
+  std::string cmp_bag, cmp_twin, cmp_config = "config/compare.yaml", cmp_fusion = "config/fusion.yaml";
+  bool cmp_require = false;
+  auto* cmp_cmd = app.add_subcommand("compare", "the paper's metrics of a twin run against a recorded pass");
+  cmp_cmd->add_option("bag", cmp_bag, "recorded pass bag")->required()->check(CLI::ExistingFile);
+  cmp_cmd->add_option("--twin", cmp_twin, "twin run record (YAML)")->required()->check(CLI::ExistingFile);
+  cmp_cmd->add_option("--config", cmp_config, "comparison configuration")->capture_default_str()->check(CLI::ExistingFile);
+  cmp_cmd->add_option("--fusion", cmp_fusion, "fusion configuration of the measured trajectory")->capture_default_str()->check(CLI::ExistingFile);
+  cmp_cmd->add_flag("--require-trajectory", cmp_require,
+                    "stop when the measured trajectory cannot be trusted (default: leave it out and say so)");
+
+  auto* report_cmd = app.add_subcommand("report", "the HTML report of a diagnosis run directory (RUN_DIR [--out DIR])");
+  report_cmd->allow_extras();
+  report_cmd->prefix_command();
+
+  CLI11_PARSE(app, argc, argv);
+  const std::string cmd = app.get_subcommands().front()->get_name();
   try {
-    if (cmd == "summary") {
-      std::vector<std::string> bags;
-      std::string truth;
-      for (int i = 2; i < argc; ++i) {
-        const std::string a = argv[i];
-        if (a == "--truth" && i + 1 < argc) truth = argv[++i];
-        else bags.push_back(a);
-      }
-      if (bags.empty()) return usage();
-      return summary(bags, truth);
-    }
-    if (cmd == "fuse" && argc >= 3) {
-      std::string config = "config/fusion.yaml", truth, end;
-      for (int i = 3; i + 1 < argc; i += 2) {
-        const std::string a = argv[i];
-        if (a == "--config") config = argv[i + 1];
-        else if (a == "--truth") truth = argv[i + 1];
-        else if (a == "--end-position-m") end = argv[i + 1];
-        else return usage();
-      }
-      if ((argc - 3) % 2 != 0) return usage();
-      return fuse(argv[2], config, truth, end);
-    }
-    if (cmd == "report" && argc >= 3) {
+    if (cmd == "summary") return summary(summary_bags, summary_truth);
+    if (cmd == "fuse") return fuse(fuse_bag, fuse_config, fuse_truth, fuse_end);
+    if (cmd == "report") {
       // The report is a Python (matplotlib) program: hand over to it, same arguments.
+      std::vector<std::string> rest = report_cmd->remaining();
       std::vector<char*> args = {const_cast<char*>("/usr/bin/python3"), const_cast<char*>(SOILBIN_REPORT_SCRIPT)};
-      for (int i = 2; i < argc; ++i) args.push_back(argv[i]);
+      for (auto& a : rest) args.push_back(a.data());
       args.push_back(nullptr);
       execv(args[0], args.data());
       std::cerr << "soilbin report: cannot run /usr/bin/python3 " << SOILBIN_REPORT_SCRIPT << ": " << std::strerror(errno) << "\n";
       return 1;
     }
-    if ((cmd == "twin" || cmd == "diagnose") && argc >= 3) {
-      std::string set, vertical, out, config, horizontal, fusion = "config/fusion.yaml", scenario;
+    if (cmd == "twin") {
+      checkOutputFile(twin_out);
+      if (twin_set.empty()) {
+        if (twin_scenario.empty()) throw std::runtime_error("twin: give --scenario TWIN.yaml or --set SET.yaml");
+        return twinCommand(twin_bag, twin_scenario, twin_out);
+      }
       soilbin_twin::twin::TwinModel model;
-      bool plain = cmd == "twin";
-      for (int i = cmd == "twin" ? 3 : 2; i < argc; i += 2) {
-        const std::string a = argv[i];
-        if (i + 1 >= argc) return usage();
-        const std::string val = argv[i + 1];
-        if (a == "--set") set = val, plain = false;
-        else if (a == "--scenario") scenario = val;
-        else if (a == "--vertical") vertical = val;
-        else if (a == "--out") out = val;
-        else if (a == "--config") config = val;
-        else if (a == "--horizontal") horizontal = val;
-        else if (a == "--fusion") fusion = val;
-        else if (a == "--seed") model.bed_seed = std::stoull(val);
-        else if (a == "--effect") model.effects.push_back(parseEffect(val));
-        else return usage();
-      }
-      if (cmd == "diagnose") {
-        if (config.empty() || horizontal.empty() || out.empty()) return usage();
-        return diagnoseCommand(config, horizontal, vertical, fusion, out);
-      }
-      if (!plain) {
-        if (out.empty()) return usage();
-        return twinSetCommand(argv[2], vertical, set, out, model);
-      }
+      if (*seed_opt) model.bed_seed = twin_seed;
+      for (const auto& e : twin_effects) model.effects.push_back(parseEffect(e));
+      return twinSetCommand(twin_bag, twin_vertical, twin_set, twin_out, model);
     }
-    if (cmd == "twin" && argc == 7) {
-      std::string scenario, out;
-      for (int i = 3; i + 1 < argc; i += 2) {
-        const std::string a = argv[i];
-        if (a == "--scenario") scenario = argv[i + 1];
-        else if (a == "--out") out = argv[i + 1];
-        else return usage();
-      }
-      if (scenario.empty() || out.empty()) return usage();
-      return twinCommand(argv[2], scenario, out);
-    }
-    if (cmd == "compare" && argc >= 5 && (argc - 3) % 2 == 0) {
-      std::string twin, config = "config/compare.yaml", fusion = "config/fusion.yaml";
-      for (int i = 3; i + 1 < argc; i += 2) {
-        const std::string a = argv[i];
-        if (a == "--twin") twin = argv[i + 1];
-        else if (a == "--config") config = argv[i + 1];
-        else if (a == "--fusion") fusion = argv[i + 1];
-        else return usage();
-      }
-      if (twin.empty()) return usage();
-      return compareCommand(argv[2], twin, config, fusion);
-    }
+    if (cmd == "diagnose") return diagnoseCommand(diag_config, diag_horizontal, diag_vertical, diag_fusion, diag_out, diag_require);
+    if (cmd == "compare") return compareCommand(cmp_bag, cmp_twin, cmp_config, cmp_fusion, cmp_require);
   } catch (const std::exception& e) {
     std::cerr << "soilbin " << cmd << ": " << e.what() << "\n";
     return 1;
   }
-  return usage();
+  return 2;
 }

@@ -7,6 +7,7 @@ set(_env ${CATKIN_DEVEL_PREFIX}/env.sh)
 function(soilbin_add_rostest name)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} soilbin_bridge GTest::gtest)
+  target_compile_definitions(${name} PRIVATE SOILBIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(tests ${name})
   add_test(NAME ros.${name}
     COMMAND ${_netns} ${PROJECT_SOURCE_DIR}/scripts/run_rostest.sh ${_env} soilbin_twin ${ARGN})

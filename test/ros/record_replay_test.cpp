@@ -124,6 +124,7 @@ TEST(RecordReplay, RecordedPassReplaysWithTheSameMessagesAndAKilledRecorderIsRep
   const std::string exe = std::string(std::getenv("SOILBIN_NODE_DIR")) + "/pass_recorder_node";
   ros::param::set("/killed_recorder/output_dir", killed.string());
   ros::param::set("/killed_recorder/topics", std::vector<std::string>{"/run/events", "/cart/state", "/hp/cone/force"});
+  ros::param::set("/killed_recorder/fusion_config", std::string(SOILBIN_SOURCE_DIR) + "/config/fusion.yaml");
   Child victim({exe, "__name:=killed_recorder"});
   ASSERT_TRUE(ros::service::waitForService("/cart/run_pass", ros::Duration(60)));
   ASSERT_TRUE(waitFor([] {

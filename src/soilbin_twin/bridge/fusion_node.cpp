@@ -7,6 +7,7 @@
 
 #include "soilbin_twin/bridge/msg_conversion.h"
 #include "soilbin_twin/bridge/params.h"
+#include "soilbin_twin/fusion/pass_trajectory.h"
 
 namespace soilbin_twin::bridge {
 
@@ -14,10 +15,6 @@ FusionNode::FusionNode(ros::NodeHandle nh, ros::NodeHandle pnh)
     : fusion_(fusion::FusionConfig::loadFile(requiredParam(pnh, "config"))) {
   double period_s = 1.0;
   pnh.param("provisional_period_s", period_s, period_s);
-  pnh.param("final_rest_s", final_rest_s_, final_rest_s_);
-  if (!(final_rest_s_ >= 0.0 && final_rest_s_ <= 30.0))
-    throw std::runtime_error("parameter '" + pnh.resolveName("final_rest_s") + "' = " +
-                             std::to_string(final_rest_s_) + " is outside [0, 30] s");
   if (!(period_s >= 0.0 && period_s <= 60.0))
     throw std::runtime_error("parameter '" + pnh.resolveName("provisional_period_s") + "' = " +
                              std::to_string(period_s) + " is outside [0, 60] s");
@@ -32,8 +29,15 @@ FusionNode::FusionNode(ros::NodeHandle nh, ros::NodeHandle pnh)
 void FusionNode::onImu(const sensor_msgs::Imu::ConstPtr& m) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (!in_pass_ && !final_pending_) return;
-  fusion_.addSample(toImuMeasurement(*m));
-  if (final_pending_ && m->header.stamp.toSec() >= final_at_s_) {
+  const fusion::ImuMeasurement s = toImuMeasurement(*m);
+  fusion_.addSample(s);
+  samples_.push_back(s);
+  if (!final_pending_) return;
+  final_deadline_ = ros::WallTime::now() + ros::WallDuration(2.0);
+  const auto& pe = fusion_.config().pass_end;
+  // the rest check costs O(samples); a few times a second is enough
+  const bool check = samples_.size() % 15 == 0 || s.time_s >= final_at_s_;
+  if (s.time_s >= final_at_s_ || (check && fusion::trailingRestS(samples_, fusion_.config()) >= pe.final_rest_s)) {
     final_pending_ = false;
     computeAndPublish(true);
   }
@@ -44,14 +48,15 @@ void FusionNode::onEvent(const RunEvent::ConstPtr& e) {
   if (e->type == RunEvent::START) {
     if (final_pending_) computeAndPublish(true);  // the previous pass ends here
     fusion_.reset();
+    samples_.clear();
     in_pass_ = true;
     final_pending_ = false;
     ROS_INFO("fusion: pass %d started", e->pass_id);
   } else if (e->type == RunEvent::END && in_pass_) {
     in_pass_ = false;
     final_pending_ = true;
-    final_at_s_ = e->header.stamp.toSec() + final_rest_s_;
-    final_deadline_ = ros::WallTime::now() + ros::WallDuration(final_rest_s_ + 2.0);
+    final_at_s_ = e->header.stamp.toSec() + fusion_.config().pass_end.max_wait_s;
+    final_deadline_ = ros::WallTime::now() + ros::WallDuration(2.0);
   }
 }
 

@@ -13,14 +13,6 @@ fusion::ImuMeasurement toImuMeasurement(const sensor_msgs::Imu& m) {
   return s;
 }
 
-fusion::ImuMeasurement toImuMeasurement(const core::PassRecord::ImuSample& in) {
-  fusion::ImuMeasurement s;
-  s.time_s = in.time_s;
-  s.accel_mps2 = in.accel_mps2;
-  s.gyro_radps = in.gyro_radps;
-  return s;
-}
-
 nav_msgs::Path toPath(const std::vector<double>& stamps_s, const std::vector<Eigen::Vector3d>& positions,
                       const std::vector<Eigen::Quaterniond>& orientations, const std::string& frame_id) {
   nav_msgs::Path path;

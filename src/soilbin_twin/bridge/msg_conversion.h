@@ -9,13 +9,11 @@
 
 #include <Eigen/Geometry>
 
-#include "soilbin_twin/core/pass_record.h"
 #include "soilbin_twin/fusion/trajectory_fusion.h"
 
 namespace soilbin_twin::bridge {
 
 fusion::ImuMeasurement toImuMeasurement(const sensor_msgs::Imu& m);
-fusion::ImuMeasurement toImuMeasurement(const core::PassRecord::ImuSample& s);
 /// nav_msgs/Path of a fusion result (stamps from the samples, orientation q_bin_sensor).
 nav_msgs::Path toPath(const fusion::FusionResult& r, const std::string& frame_id);
 /// nav_msgs/Path of positions and orientations with stamps.

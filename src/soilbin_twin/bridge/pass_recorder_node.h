@@ -8,16 +8,25 @@
 #include <deque>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <soilbin_twin/RunEvent.h>
 
+#include "soilbin_twin/fusion/fusion_config.h"
+#include "soilbin_twin/fusion/imu_measurement.h"
+
 namespace soilbin_twin::bridge {
 
 /// Records one rosbag per pass: every topic in the private parameter `topics` (raw and
-/// calibrated), from `preroll_s` before the RunEvent START (the tare window) to
-/// `postroll_s` after END, plus the files named in `config_files` as std_msgs/String on
+/// calibrated; it must hold `/run/events`), from `preroll_s` before the RunEvent START (the tare
+/// window) to `postroll_s` after END or later: the pass stays open until the buried sensor
+/// (IMU on `imu_topic`, default /sensor/imu/data_raw) has rested for the fusion's final rest,
+/// at most `max_wait_s` after END; both come from `fusion.pass_end` of the file in
+/// `fusion_config` (config/fusion.yaml), the setting the fusion node and `soilbin fuse` use.
+/// When the rest does not come, the END event written to the bag carries the reason
+/// (`<reason>; final_rest_missing: ...`). Also the files named in `config_files` as std_msgs/String on
 /// `/run/config` (YAML: file name → content) so a bag carries the configuration and
 /// calibration it was recorded with. The bag is written as `<name>.bag.active` and
 /// renamed to `<name>.bag` when closed; a recorder that is killed leaves the `.active`
@@ -37,23 +46,29 @@ class PassRecorderNode {
     boost::shared_ptr<ros::M_string> header;
   };
   void onMessage(const ros::MessageEvent<const topic_tools::ShapeShifter>& event, const std::string& topic);
-  void onRunEvent(const RunEvent::ConstPtr& e);
+  /// A run event: START opens a bag, END starts waiting for the final rest. True when `b` was
+  /// taken care of (END is held until the bag closes).
+  bool onRunEvent(const Buffered& b);
   void checkClose(const ros::WallTimerEvent&);
   void openBag(const RunEvent& start);
-  void closeBag();
+  /// Writes the held END (with `missing_rest`, when not empty, appended to its reason) and
+  /// closes the bag.
+  void closeBag(const std::string& missing_rest = "");
   void write(const Buffered& b);
 
-  std::string output_dir_;
+  std::string output_dir_, events_topic_ = "/run/events", imu_topic_ = "/sensor/imu/data_raw";
   std::vector<std::string> topics_, config_files_;
   double preroll_s_ = 1.0, postroll_s_ = 0.5;
+  fusion::FusionConfig fusion_;               // pass_end and the rest detector
+  std::vector<fusion::ImuMeasurement> imu_;   // IMU samples of the open pass
+  std::optional<RunEvent> end_;               // the END held until the bag closes
+  Buffered end_buffered_;
   std::mutex mutex_;
   std::deque<Buffered> preroll_;
   std::unique_ptr<rosbag::Bag> bag_;
   std::string bag_path_;
-  bool closing_ = false;
-  ros::Time close_at_;
+  ros::Time end_received_;
   std::vector<ros::Subscriber> subs_;
-  ros::Subscriber event_sub_;
   ros::WallTimer close_timer_;
   uint64_t written_ = 0;
 };

@@ -18,7 +18,9 @@
 #include "soilbin_twin/compare/paper_metrics.h"
 #include "soilbin_twin/compare/resolved_residuals.h"
 #include "soilbin_twin/dem/scene_config.h"
+#include "soilbin_twin/fusion/pass_trajectory.h"
 #include "soilbin_twin/fusion/trajectory_fusion.h"
+#include "soilbin_twin/twin/measured_pass.h"
 
 namespace soilbin_twin::bridge {
 
@@ -239,6 +241,8 @@ void TwinNode::start(ros::NodeHandle nh, ros::NodeHandle pnh) {
   pnh.param<std::string>("out", out_, "");
   std::string fusion_config;
   pnh.param<std::string>("fusion_config", fusion_config, "");
+  if (!fusion_config.empty()) fusion_config_ = fusion::FusionConfig::loadFile(fusion_config);
+  pnh.param("require_trajectory", require_trajectory_, false);
   snapshot_period_s_ = rangedParam(pnh, "snapshot_period_s", 0.5, 0.05, 60.0, "s");
   progress_period_s_ = rangedParam(pnh, "progress_period_s", 5.0, 0.1, 600.0, "s");
   hp_cone_area_m2_ = rangedParam(pnh, "hp_cone_area_m2", 3.33e-4, 1e-6, 1.0, "m^2");
@@ -282,6 +286,7 @@ void TwinNode::start(ros::NodeHandle nh, ros::NodeHandle pnh) {
     subs_.push_back(nh.subscribe("/hp/cone/resistance", 2000, &TwinNode::onCone, this));
     subs_.push_back(nh.subscribe("/sweep/force", 2000, &TwinNode::onSweep, this));
     subs_.push_back(nh.subscribe("/vp/resistance", 2000, &TwinNode::onVp, this));
+    if (fusion_config_) subs_.push_back(nh.subscribe("/sensor/imu/data_raw", 4000, &TwinNode::onImu, this));
     ROS_INFO("twin: live, waiting for a pass on /run/events (scenario %s)", scenario.c_str());
     return;
   }
@@ -289,13 +294,8 @@ void TwinNode::start(ros::NodeHandle nh, ros::NodeHandle pnh) {
   ROS_INFO("twin: %s with %s (bed cache %s); preparing the bed", bag.c_str(), scenario.c_str(),
            config_.bed_cache_dir.c_str());
   prepareReplay();
-  if (!fusion_config.empty()) {
-    measured_path_pub_ = nh.advertise<nav_msgs::Path>("/fusion/path", 1, true);
-    const auto fused = publishMeasuredPath(fusion_config);
-    prepareComparison(&fused);
-  } else {
-    prepareComparison(nullptr);
-  }
+  if (fusion_config_) measured_path_pub_ = nh.advertise<nav_msgs::Path>("/fusion/path", 1, true);
+  prepareComparison();
   worker_ = std::thread([this] { run(); });
 }
 
@@ -328,17 +328,25 @@ void TwinNode::onEvent(const RunEvent::ConstPtr& e) {
     live_pass_.source = "live pass " + std::to_string(e->pass_id);
     live_pass_.events.push_back(ev);
     in_pass_ = true;
+    collecting_imu_ = true;
+  } else if (e->type == RunEvent::END && !in_pass_) {
+    ROS_WARN("twin: END of pass %d (%s) with no pass open: its START was missed (the node started during the "
+             "pass, or the event was lost); the pass is not replayed", e->pass_id, e->reason.c_str());
   } else if (e->type == RunEvent::END && in_pass_) {
     in_pass_ = false;
     live_pass_.events.push_back(ev);
     if (worker_.joinable()) worker_.join();  // the previous replay has finished (busy_ false)
-    measured_ = live_pass_;
     busy_ = true;
     worker_ = std::thread([this] {
       try {
+        waitForFinalRest();
+        {
+          std::lock_guard<std::mutex> lock(live_mutex_);
+          measured_ = live_pass_;
+        }
         checkPassForTwin(measured_, config_.tool);
         prepareReplay();
-        prepareComparison(nullptr);  // the live fusion node publishes the measured path
+        prepareComparison();
         run();
       } catch (const std::exception& ex) {
         ROS_ERROR("twin: %s not replayed: %s", measured_.source.c_str(), ex.what());
@@ -369,6 +377,39 @@ void TwinNode::onVp(const PenetrationResistance::ConstPtr& r) {
                              static_cast<bool>(r->valid)});
 }
 
+void TwinNode::onImu(const sensor_msgs::Imu::ConstPtr& m) {
+  std::lock_guard<std::mutex> lock(live_mutex_);
+  if (!collecting_imu_) return;
+  core::PassRecord::ImuSample s;
+  s.time_s = m->header.stamp.toSec();
+  s.accel_mps2 = {m->linear_acceleration.x, m->linear_acceleration.y, m->linear_acceleration.z};
+  s.gyro_radps = {m->angular_velocity.x, m->angular_velocity.y, m->angular_velocity.z};
+  live_pass_.imu.push_back(s);
+}
+
+void TwinNode::waitForFinalRest() {
+  if (!fusion_config_) return;
+  const auto& pe = fusion_config_->pass_end;
+  const double deadline = wallNow() + pe.max_wait_s;
+  for (;;) {
+    double rest_s = 0.0;
+    {
+      std::lock_guard<std::mutex> lock(live_mutex_);
+      if (live_pass_.imu.empty()) break;  // no sensor in this pass
+      rest_s = fusion::trailingRestS(fusion::passImuSamples(live_pass_), *fusion_config_);
+      if (rest_s >= pe.final_rest_s) break;
+    }
+    if (wallNow() >= deadline) {
+      ROS_WARN("twin: the sensor did not rest for %.1f s within %.1f s after END (final rest %.2f s)", pe.final_rest_s,
+               pe.max_wait_s, rest_s);
+      break;
+    }
+    ros::WallDuration(0.1).sleep();
+  }
+  std::lock_guard<std::mutex> lock(live_mutex_);
+  collecting_imu_ = false;
+}
+
 void TwinNode::onSweep(const geometry_msgs::WrenchStamped::ConstPtr& w) {
   std::lock_guard<std::mutex> lock(live_mutex_);
   if (in_pass_) live_pass_.sweep.push_back({w->header.stamp.toSec(), -w->wrench.force.x, 0.0, 0.0, 0.0, true});
@@ -378,36 +419,27 @@ TwinNode::~TwinNode() {
   if (worker_.joinable()) worker_.join();
 }
 
-void TwinNode::prepareComparison(const fusion::FusionResult* fused) {
+void TwinNode::prepareComparison() {
   measured_signals_.reset();
   skipped_logged_.clear();
   try {
-    auto s = std::make_unique<compare::PassSignals>(compare::PassSignals::fromPassRecord(
-        measured_, compare_config_.hp_cone_area_m2, compare_config_.vp_cone_area_m2));
-    if (fused && !fused->points.empty()) {
-      std::vector<double> t;
-      for (const auto& p : fused->points) t.push_back(p.time_s);
-      s->setTrajectory(measured_, t, fused->positions());
+    const auto use = require_trajectory_ ? twin::TrajectoryUse::kRequired : twin::TrajectoryUse::kIfTrusted;
+    auto m = twin::measuredPass(measured_, nullptr, compare_config_, fusion_config_ ? &*fusion_config_ : nullptr, use);
+    if (m.fused && !live_) {
+      measured_path_pub_.publish(toPath(*m.fused, "bin"));
+      ROS_INFO("twin: measured sensor path fused from %zu IMU samples (%zu points) on /fusion/path",
+               measured_.imu.size(), m.fused->points.size());
     }
-    measured_signals_ = std::move(s);
+    if (fusion_config_)
+      for (const auto& r : m.signals.trajectory_left_out)
+        ROS_WARN("twin: the measured sensor trajectory is left out of the comparison: %s", r.c_str());
+    measured_signals_ = std::make_unique<compare::PassSignals>(std::move(m.signals));
+  } catch (const twin::UntrustedTrajectoryError&) {
+    throw;  // the user asked for the trajectory: refuse the pass
   } catch (const std::exception& e) {
     ROS_WARN("twin: no comparison metrics: the measured signals of %s cannot be compared: %s",
              measured_.source.c_str(), e.what());
   }
-}
-
-fusion::FusionResult TwinNode::publishMeasuredPath(const std::string& fusion_config) {
-  const auto config = fusion::FusionConfig::loadFile(fusion_config);
-  const auto [start, end] = measured_.passBounds();
-  std::vector<fusion::ImuMeasurement> samples;
-  for (const auto& s : measured_.imu)
-    if (s.time_s >= start.time_s && s.time_s <= end.time_s) samples.push_back(toImuMeasurement(s));
-  if (samples.empty()) throw std::runtime_error("twin: " + measured_.source + " has no IMU samples in the pass");
-  const auto r = fusion::TrajectoryFusion::fuse(samples, config);
-  measured_path_pub_.publish(toPath(r, "bin"));
-  ROS_INFO("twin: measured sensor path fused from %zu IMU samples (%zu points) on /fusion/path", samples.size(),
-           r.points.size());
-  return r;
 }
 
 double TwinNode::measuredForceMean(const std::vector<core::PassRecord::ForceSample>& gauge, double x_from_m,
@@ -534,6 +566,11 @@ void TwinNode::publishSnapshot(bool final_result) {
   a.metrics.push_back(metric("bulk_density", nan, replay_->bed().bulk_density_kg_per_m3, "kg/m^3", "bed"));
   a.metrics.push_back(metric("coordination_number", nan, sim.coordinationNumber(), "", "now"));
   a.metrics.push_back(metric("replay_progress", nan, 100.0 * replay_->progress().fraction, "%", "now"));
+  if (measured_signals_ && !measured_signals_->trajectory_left_out.empty()) {
+    std::string why;
+    for (const auto& r : measured_signals_->trajectory_left_out) why += (why.empty() ? "" : "; ") + r;
+    a.metrics.push_back(metric("trajectory_left_out", nan, nan, "", why));
+  }
   if (measured_signals_) {
     std::vector<std::string> skipped;
     try {  // record() of the rows so far; comparisonSoFar() itself never throws

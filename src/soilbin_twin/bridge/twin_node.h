@@ -11,9 +11,11 @@
 #include <vector>
 
 #include <mutex>
+#include <optional>
 
 #include <geometry_msgs/WrenchStamped.h>
 #include <nav_msgs/Path.h>
+#include <sensor_msgs/Imu.h>
 #include <soilbin_twin/CartState.h>
 #include <soilbin_twin/MetricArray.h>
 #include <soilbin_twin/PenetrationResistance.h>
@@ -72,16 +74,22 @@ MetricArray errorHistoryMsg(const compare::ModelLedger& ledger);
 /// `~snapshot_period_s` of wall time), `/twin/sensor_path` (nav_msgs/Path of the sensor
 /// clump), TF `bin → tool_twin, sensor_twin`, `/twin/metrics` (soilbin_twin/MetricArray)
 /// and, with `~fusion_config`, the measured sensor path fused from the bag's IMU on
-/// `/fusion/path` (what the fusion node would publish on the same bag). A progress line
+/// `/fusion/path` (what the fusion node would publish on the same bag). A measured trajectory
+/// the fusion cannot vouch for is left out of the comparison, with a warning and the metric
+/// `trajectory_left_out` (window: the reasons) on /twin/metrics, or, with
+/// `~require_trajectory`, the node refuses the pass. A progress line
 /// (simulated time, % done, real-time factor, ETA) goes to the log every
 /// `~progress_period_s`; at the end the run record (core::TruthRun) is written to `~out`.
 ///
 /// Live mode (`~live` true, no `~bag`): the pass is collected from `/run/events`,
 /// `/cart/state` and the gauges (`/hp/cone/resistance`, `/sweep/force`, `/vp/resistance`)
-/// between START and END and replayed after END (errors, checkPassForTwin()'s included,
-/// are logged and the node waits for the next pass; `~out` is rewritten per pass).
+/// between START and END (and `/sensor/imu/data_raw` through the final rest after END, with
+/// `~fusion_config`) and replayed after END (errors, checkPassForTwin()'s included, are logged
+/// and the node waits for the next pass; `~out` is rewritten per pass). An END with no pass
+/// open (its START was missed) is reported with its pass id.
 ///
 /// Private params: `bag`, `scenario` (required); `live` (false); `out` (""), `fusion_config` (""),
+/// `require_trajectory` (false),
 /// `snapshot_period_s` (0.5, [0.05, 60] s), `progress_period_s` (5, [0.1, 600] s),
 /// `max_particles_shown` (20000), `speed_scale_mps` (1.0), `tracer_half_width_m` (0.04),
 /// `section_view` (true), `section_y_m` (0),
@@ -111,13 +119,18 @@ class TwinNode {
   void onCone(const PenetrationResistance::ConstPtr& r);
   void onSweep(const geometry_msgs::WrenchStamped::ConstPtr& w);
   void onVp(const PenetrationResistance::ConstPtr& r);
+  void onImu(const sensor_msgs::Imu::ConstPtr& m);
+  /// Live: after END, keep collecting IMU samples until the sensor has rested for the fusion's
+  /// final rest (PassEndConfig) or max_wait_s has passed, as the pass recorder does.
+  void waitForFinalRest();
   void run();
   void publishSnapshot(bool final_result);
-  fusion::FusionResult publishMeasuredPath(const std::string& fusion_config);
   /// Mean of the valid samples of `gauge` taken while the cart was in [x_from_m, x_to_m].
   double measuredForceMean(const std::vector<core::PassRecord::ForceSample>& gauge, double x_from_m,
                            double x_to_m) const;
-  void prepareComparison(const fusion::FusionResult* fused);
+  /// The measured signals of measured_ (twin::measuredPass, with the fused trajectory when a
+  /// fusion config is set); publishes the fused path on /fusion/path in offline mode.
+  void prepareComparison();
 
   ros::NodeHandle nh_;
   std::string out_;
@@ -131,6 +144,9 @@ class TwinNode {
   std::atomic<bool> busy_{false};
   std::atomic<bool> failed_{false};
   compare::CompareConfig compare_config_;
+  std::optional<fusion::FusionConfig> fusion_config_;       // empty: no measured trajectory
+  bool require_trajectory_ = false;
+  bool collecting_imu_ = false;                              // live: in the pass or its final rest
   std::unique_ptr<compare::PassSignals> measured_signals_;  // null: no comparison metrics
   std::string skipped_logged_;                               // last "skipped" line logged
   core::PassRecord live_pass_;

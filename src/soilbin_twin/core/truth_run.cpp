@@ -211,7 +211,22 @@ double TruthRun::at(const std::string& name, double x_m) const {
 }
 
 Eigen::Vector3d TruthRun::sensorPosition(double x_m) const {
-  return {at("sensor_x_m", x_m), at("sensor_y_m", x_m), at("sensor_z_m", x_m)};
+  if (!hasSensor() || x_m_.empty()) return Eigen::Vector3d::Zero();
+  const auto &cx = column("sensor_x_m"), &cy = column("sensor_y_m"), &cz = column("sensor_z_m");
+  const auto p = [&](std::size_t i) { return Eigen::Vector3d(cx[i], cy[i], cz[i]); };
+  const std::size_t n = x_m_.size();
+  if (n == 1 || x_m <= x_m_.front()) return p(0);
+  if (x_m >= x_m_.back()) return p(n - 1);
+  // tangent dp/dx at row i: central difference, one-sided at the ends
+  const auto tangent = [&](std::size_t i) {
+    const std::size_t a = i > 0 ? i - 1 : 0, b = i + 1 < n ? i + 1 : n - 1;
+    return Eigen::Vector3d((p(b) - p(a)) / (x_m_[b] - x_m_[a]));
+  };
+  const std::size_t i = static_cast<std::size_t>(std::upper_bound(x_m_.begin(), x_m_.end(), x_m) - x_m_.begin()) - 1;
+  const double h = x_m_[i + 1] - x_m_[i], u = (x_m - x_m_[i]) / h;
+  const double h00 = (1 + 2 * u) * (1 - u) * (1 - u), h10 = u * (1 - u) * (1 - u), h01 = u * u * (3 - 2 * u),
+               h11 = u * u * (u - 1);
+  return h00 * p(i) + h10 * h * tangent(i) + h01 * p(i + 1) + h11 * h * tangent(i + 1);
 }
 
 Eigen::Quaterniond TruthRun::sensorOrientation(double x_m) const {

@@ -37,7 +37,10 @@ namespace soilbin_twin::core {
 /// Only x_m is required in `pass`; a missing force column means no load on that gauge,
 /// missing sensor columns mean the sensor does not move (pose from sensor_* at rest
 /// is then required from config). Values between rows are interpolated linearly
-/// (orientation by slerp) and held constant outside the first/last row.
+/// (orientation by slerp), the sensor position by a cubic Hermite curve (Catmull-Rom tangents),
+/// and held constant outside the first/last row: the virtual bin differentiates the sensor
+/// position twice for its accelerometer, and a polyline would put a velocity step, i.e. an
+/// impulse of acceleration that saturates the IMU, at every row.
 class TruthRun {
  public:
   static constexpr int kVersion = 1;
@@ -58,6 +61,8 @@ class TruthRun {
   /// Linear interpolation of `column` at cart position x_m (held outside the range).
   double at(const std::string& column, double x_m) const;
   bool hasSensor() const { return hasColumn("sensor_x_m"); }
+  /// Sensor centre at cart position x_m: C1 cubic Hermite through the rows, tangents by
+  /// central differences (one-sided at the first and last row) [m].
   Eigen::Vector3d sensorPosition(double x_m) const;
   Eigen::Quaterniond sensorOrientation(double x_m) const;
   /// VP force [N] at `depth_m` of point `index` (0 above the first row's depth).
