@@ -17,6 +17,16 @@ endfunction()
 
 soilbin_add_rostest(chain_test chain.test)
 soilbin_add_rostest(record_replay_test record_replay.test)
+soilbin_add_rostest(recorder_final_rest_test recorder_final_rest.test)
+
+# Late sensor motion through the whole chain (record_passes.sh runs itself in the namespace),
+# then the fused trajectory against the truth run (chain_fusion_check).
+add_executable(chain_fusion_check chain_fusion_check.cpp)
+target_link_libraries(chain_fusion_check soilbin_bridge GTest::gtest)
+add_dependencies(tests chain_fusion_check make_truth_run virtual_bin run_pass pass_recorder_node)
+add_test(NAME ros.late_motion_chain_test
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/late_motion_chain_test.sh ${CMAKE_BINARY_DIR} $<TARGET_FILE:chain_fusion_check>)
+set_tests_properties(ros.late_motion_chain_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 
 # Hardware side only (LCM, no ROS): the host against the virtual_bin program.
 add_executable(lcm_virtual_bin_test lcm_virtual_bin_test.cpp)

@@ -9,7 +9,6 @@
 #include <rosbag/view.h>
 #include <sensor_msgs/Imu.h>
 #include <signal.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -21,69 +20,15 @@
 #include <soilbin_twin/RunPass.h>
 
 #include "soilbin_twin/bridge/pass_bag.h"
+#include "ros_test_util.h"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-/// A child process in its own process group (so that SIGINT reaches roslaunch's nodes).
-struct Child {
-  pid_t pid = -1;
-  explicit Child(const std::vector<std::string>& argv) {
-    pid = fork();
-    if (pid == 0) {
-      setpgid(0, 0);
-      std::vector<char*> args;
-      for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-      args.push_back(nullptr);
-      execvp(args[0], args.data());
-      _exit(127);
-    }
-  }
-  int stop(int sig = SIGINT, double timeout_s = 20.0) {
-    if (pid <= 0) return -1;
-    kill(-pid, sig);
-    return wait(timeout_s);
-  }
-  int wait(double timeout_s) {
-    int status = 0;
-    const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(timeout_s);
-    while (ros::WallTime::now() < end) {
-      if (waitpid(pid, &status, WNOHANG) == pid) {
-        pid = -1;
-        return status;
-      }
-      ros::WallDuration(0.05).sleep();
-    }
-    kill(-pid, SIGKILL);
-    waitpid(pid, &status, 0);
-    pid = -1;
-    return -1;
-  }
-  ~Child() {
-    if (pid > 0) stop(SIGKILL, 5);
-  }
-};
-
-bool waitFor(const std::function<bool()>& done, double timeout_s) {
-  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(timeout_s);
-  while (ros::ok() && ros::WallTime::now() < end) {
-    if (done()) return true;
-    ros::WallDuration(0.05).sleep();
-  }
-  return done();
-}
-
-std::vector<fs::path> filesIn(const fs::path& dir, const std::string& suffix) {
-  std::vector<fs::path> out;
-  if (!fs::exists(dir)) return out;
-  for (const auto& e : fs::directory_iterator(dir)) {
-    const std::string n = e.path().filename().string();
-    if (n.size() >= suffix.size() && n.compare(n.size() - suffix.size(), suffix.size(), suffix) == 0)
-      out.push_back(e.path());
-  }
-  return out;
-}
+using soilbin_twin::rostest_util::Child;
+using soilbin_twin::rostest_util::filesIn;
+using soilbin_twin::rostest_util::waitFor;
 
 struct Events {
   std::mutex m;

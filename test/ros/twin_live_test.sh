@@ -46,8 +46,10 @@ PIDS+=($!)
 NODE_PID=$!
 for _ in $(seq 360); do grep -q "live, waiting for a pass" "$WORK/node.log" && break; sleep 0.5; done  # roscore is slow on busy cores
 grep -q "live, waiting for a pass" "$WORK/node.log" || { cat "$WORK/node.log"; fail "the node did not start in live mode"; }
-sleep 2  # the subscriptions connect to rosbag's publishers
-"$ENV_SH" rosbag play -q "$WORK/pass.bag" > "$WORK/play.log" 2>&1 || fail "rosbag play failed"
+# rosbag publishes once the node's subscriptions have connected to it (the pass's START is its
+# first message: a fixed sleep lost it on a slow machine)
+"$ENV_SH" rosbag play -q --wait-for-subscribers --topics /run/events /cart/state /hp/cone/resistance \
+  --bags="$WORK/pass.bag" > "$WORK/play.log" 2>&1 || fail "rosbag play failed"
 # The pass is replayed after its END event (the tiny bed is deposited first on a fresh build).
 for _ in $(seq 600); do
   [ -s "$WORK/run.yaml" ] && break

@@ -18,7 +18,8 @@ CartDriverNode::CartDriverNode(ros::NodeHandle nh, ros::NodeHandle pnh)
       params_(CartDriverParams::loadFile(requiredParam(pnh, "node_config"))),
       health_("cart", daq_.clock) {
   state_pub_ = nh_.advertise<CartState>("state", 100);
-  event_pub_ = ros::NodeHandle().advertise<RunEvent>("/run/events", 20);
+  // latched: a node that starts during a pass still learns of the pass in progress
+  event_pub_ = ros::NodeHandle().advertise<RunEvent>("/run/events", 20, /*latch=*/true);
   diag_pub_ = ros::NodeHandle().advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 10);
   std::string url = drivers::kDefaultLcmUrl;
   pnh.param("lcm_url", url, url);

@@ -235,6 +235,7 @@ TwinNode::TwinNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh) {
 }
 
 void TwinNode::start(ros::NodeHandle nh, ros::NodeHandle pnh) {
+  started_ = ros::Time::now();
   pnh.param("live", live_, false);
   const std::string bag = live_ ? std::string() : requiredParam(pnh, "bag");
   const std::string scenario = requiredParam(pnh, "scenario");
@@ -330,11 +331,20 @@ void TwinNode::onEvent(const RunEvent::ConstPtr& e) {
     in_pass_ = true;
     collecting_imu_ = true;
   } else if (e->type == RunEvent::END && !in_pass_) {
-    ROS_WARN("twin: END of pass %d (%s) with no pass open: its START was missed (the node started during the "
-             "pass, or the event was lost); the pass is not replayed", e->pass_id, e->reason.c_str());
+    // a latched END of a pass that ended before this node started is no news
+    if (e->header.stamp >= started_)
+      ROS_WARN("twin: END of pass %d (%s) with no pass open: its START was missed (the node started during the "
+               "pass, or the event was lost); the pass is not replayed", e->pass_id, e->reason.c_str());
   } else if (e->type == RunEvent::END && in_pass_) {
     in_pass_ = false;
     live_pass_.events.push_back(ev);
+    const double first_cart_s = live_pass_.cart.empty() ? ev.time_s : live_pass_.cart.front().time_s;
+    if (first_cart_s - live_pass_.events.front().time_s > 0.5) {
+      ROS_WARN("twin: pass %d is not replayed: the node joined it %.1f s after its START (latched), so the cart "
+               "motion before that is missing", e->pass_id, first_cart_s - live_pass_.events.front().time_s);
+      collecting_imu_ = false;
+      return;
+    }
     if (worker_.joinable()) worker_.join();  // the previous replay has finished (busy_ false)
     busy_ = true;
     worker_ = std::thread([this] {

@@ -147,6 +147,7 @@ class TwinNode {
   std::optional<fusion::FusionConfig> fusion_config_;       // empty: no measured trajectory
   bool require_trajectory_ = false;
   bool collecting_imu_ = false;                              // live: in the pass or its final rest
+  ros::Time started_;                                        // older latched events are not news
   std::unique_ptr<compare::PassSignals> measured_signals_;  // null: no comparison metrics
   std::string skipped_logged_;                               // last "skipped" line logged
   core::PassRecord live_pass_;
