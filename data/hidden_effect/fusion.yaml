@@ -22,6 +22,8 @@ fusion:
     min_rest_s: 0.1                 # shorter quiet runs are motion [s], > 0
     margin_s: 0.05                  # trimmed from rest ends next to motion [s], >= 0, 2x < min_rest_s + window_s
     min_initial_rest_s: 0.5         # the calibration rest must last this long [s], > 0
+    min_motion_s: 0.5               # a shorter gap between quiet runs before the first longer motion is a twitch: the runs on both sides calibrate together [s], >= 0
+    min_calibration_rest_s: 1.0     # a shorter calibration rest is flagged (gyro bias suspect; the comparison leaves the trajectory out) [s], > 0
     max_entry_speed_mps: 0.2        # a quiet run is a rest only if the dead-reckoned speed is below this [m/s]
     long_rest_s: 2.0                # ... or if it lasts this long [s], > 0
     max_rest_tilt_rad: 0.03490658504  # ... and its accelerometer agrees with the gyro attitude within 2° [rad]
@@ -42,6 +44,9 @@ fusion:
     accel_error_density_mps2_per_sqrt_hz: 0.02  # earth-frame acceleration error, for the reported std, > 0
     zupt_velocity_std_mps: 1.0e-4   # zero-velocity update at rest [m/s], > 0
     end_position_std_m: 1.0e-6      # known end position, when given [m], > 0
+  pass_end:                         # one source for the pass recorder, the fusion node and soilbin fuse
+    final_rest_s: 1.0               # the sensor's rest after its last motion that the fusion needs; shorter is flagged [s], [0.1, 30]
+    max_wait_s: 10.0                # the recorder keeps a pass open after END at most this long for that rest [s], [0.1, 120], >= final_rest_s
   frame:
     initial_position_m: [1.2604, -0.0090, -0.0530]  # the sensor's buried position in this data set [m]
     initial_yaw_rad: 0.0            # output x = sensor x at start (horizontal) turned by this [rad], [-pi, pi]

@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include <soilbin_twin/CartState.h>
+#include <soilbin_twin/ImuRaw.h>
 #include <soilbin_twin/PenetrationResistance.h>
 #include <soilbin_twin/RunEvent.h>
 
@@ -26,6 +27,7 @@ core::PassRecord readPassBag(const std::string& path, const PassTopics& topics) 
   }
   core::PassRecord rec;
   rec.source = path;
+  std::vector<double> raw_imu_s;
   rosbag::View view(bag);
   bool have_events_topic = false;
   for (const auto* c : view.getConnections()) have_events_topic |= c->topic == topics.events;
@@ -59,10 +61,13 @@ core::PassRecord readPassBag(const std::string& path, const PassTopics& topics) 
         s.gyro_radps = {i->angular_velocity.x, i->angular_velocity.y, i->angular_velocity.z};
         rec.imu.push_back(s);
       }
+    } else if (t == topics.imu_raw) {
+      if (auto r = m.instantiate<ImuRaw>()) raw_imu_s.push_back(r->header.stamp.toSec());
     } else if (t == topics.config) {
       if (auto c = m.instantiate<std_msgs::String>()) rec.config_yaml = c->data;
     }
   }
+  rec.markDroppedImu(std::move(raw_imu_s));  // raw samples the driver held back
   // Sweep samples carry no displacement: attach the cart position at their stamp.
   std::size_t k = 0;
   for (auto& f : rec.sweep) {

@@ -11,7 +11,7 @@ namespace soilbin_twin::bridge {
 struct PassTopics {
   std::string events = "/run/events", cart = "/cart/state", hp_cone = "/hp/cone/resistance",
               sweep = "/sweep/force", vp = "/vp/resistance", imu = "/sensor/imu/data_raw",
-              config = "/run/config";
+              imu_raw = "/sensor/imu/raw", config = "/run/config";
 };
 
 /// Read a pass bag into plain types. Throws std::runtime_error naming the file when it

@@ -287,7 +287,10 @@ void TwinNode::start(ros::NodeHandle nh, ros::NodeHandle pnh) {
     subs_.push_back(nh.subscribe("/hp/cone/resistance", 2000, &TwinNode::onCone, this));
     subs_.push_back(nh.subscribe("/sweep/force", 2000, &TwinNode::onSweep, this));
     subs_.push_back(nh.subscribe("/vp/resistance", 2000, &TwinNode::onVp, this));
-    if (fusion_config_) subs_.push_back(nh.subscribe("/sensor/imu/data_raw", 4000, &TwinNode::onImu, this));
+    if (fusion_config_) {
+      subs_.push_back(nh.subscribe("/sensor/imu/data_raw", 4000, &TwinNode::onImu, this));
+      subs_.push_back(nh.subscribe("/sensor/imu/raw", 4000, &TwinNode::onImuRaw, this));
+    }
     ROS_INFO("twin: live, waiting for a pass on /run/events (scenario %s)", scenario.c_str());
     return;
   }
@@ -330,6 +333,7 @@ void TwinNode::onEvent(const RunEvent::ConstPtr& e) {
     live_pass_.events.push_back(ev);
     in_pass_ = true;
     collecting_imu_ = true;
+    live_raw_imu_s_.clear();
   } else if (e->type == RunEvent::END && !in_pass_) {
     // a latched END of a pass that ended before this node started is no news
     if (e->header.stamp >= started_)
@@ -397,6 +401,11 @@ void TwinNode::onImu(const sensor_msgs::Imu::ConstPtr& m) {
   live_pass_.imu.push_back(s);
 }
 
+void TwinNode::onImuRaw(const ImuRaw::ConstPtr& m) {
+  std::lock_guard<std::mutex> lock(live_mutex_);
+  if (collecting_imu_) live_raw_imu_s_.push_back(m->header.stamp.toSec());
+}
+
 void TwinNode::waitForFinalRest() {
   if (!fusion_config_) return;
   const auto& pe = fusion_config_->pass_end;
@@ -418,6 +427,8 @@ void TwinNode::waitForFinalRest() {
   }
   std::lock_guard<std::mutex> lock(live_mutex_);
   collecting_imu_ = false;
+  live_pass_.markDroppedImu(std::move(live_raw_imu_s_));
+  live_raw_imu_s_.clear();
 }
 
 void TwinNode::onSweep(const geometry_msgs::WrenchStamped::ConstPtr& w) {

@@ -17,6 +17,7 @@
 #include <nav_msgs/Path.h>
 #include <sensor_msgs/Imu.h>
 #include <soilbin_twin/CartState.h>
+#include <soilbin_twin/ImuRaw.h>
 #include <soilbin_twin/MetricArray.h>
 #include <soilbin_twin/PenetrationResistance.h>
 #include <soilbin_twin/RunEvent.h>
@@ -120,6 +121,7 @@ class TwinNode {
   void onSweep(const geometry_msgs::WrenchStamped::ConstPtr& w);
   void onVp(const PenetrationResistance::ConstPtr& r);
   void onImu(const sensor_msgs::Imu::ConstPtr& m);
+  void onImuRaw(const ImuRaw::ConstPtr& m);
   /// Live: after END, keep collecting IMU samples until the sensor has rested for the fusion's
   /// final rest (PassEndConfig) or max_wait_s has passed, as the pass recorder does.
   void waitForFinalRest();
@@ -148,6 +150,7 @@ class TwinNode {
   bool require_trajectory_ = false;
   bool collecting_imu_ = false;                              // live: in the pass or its final rest
   ros::Time started_;                                        // older latched events are not news
+  std::vector<double> live_raw_imu_s_;                       // stamps on /sensor/imu/raw
   std::unique_ptr<compare::PassSignals> measured_signals_;  // null: no comparison metrics
   std::string skipped_logged_;                               // last "skipped" line logged
   core::PassRecord live_pass_;

@@ -38,7 +38,14 @@ struct PassRecord {
   std::vector<CartSample> cart;
   std::vector<ForceSample> hp_cone, sweep, vp;
   std::vector<ImuSample> imu;
+  /// Stamps of IMU samples the driver held back (saturated or not finite: on the raw topic
+  /// but not on the calibrated one) [s].
+  std::vector<double> imu_dropped_s;
   std::string config_yaml;  ///< the /run/config message: configuration used for the pass
+
+  /// Fills imu_dropped_s from the stamps of every raw IMU sample received: those without a
+  /// calibrated sample of the same stamp in `imu` (the driver gives both the same stamp).
+  void markDroppedImu(std::vector<double> raw_stamps_s);
 
   /// The START and END events of the (first) pass; throws std::runtime_error naming the
   /// source when the record has no complete pass.

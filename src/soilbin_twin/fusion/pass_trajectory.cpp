@@ -3,6 +3,9 @@
 
 #include "soilbin_twin/fusion/rest_detector.h"
 
+#include <algorithm>
+#include <limits>
+
 namespace soilbin_twin::fusion {
 
 ImuMeasurement toImuMeasurement(const core::PassRecord::ImuSample& in) {
@@ -15,8 +18,19 @@ ImuMeasurement toImuMeasurement(const core::PassRecord::ImuSample& in) {
 
 std::vector<ImuMeasurement> passImuSamples(const core::PassRecord& record) {
   std::vector<ImuMeasurement> out;
-  out.reserve(record.imu.size());
+  out.reserve(record.imu.size() + record.imu_dropped_s.size());
   for (const auto& s : record.imu) out.push_back(toImuMeasurement(s));
+  // A sample the driver held back is unknown: NaN, which the fusion drops and flags
+  // (kInvalidSamplesDropped), so a saturated motion cannot pass for a clean one.
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (double t : record.imu_dropped_s) {
+    ImuMeasurement m;
+    m.time_s = t;
+    m.accel_mps2.setConstant(nan);
+    m.gyro_radps.setConstant(nan);
+    out.push_back(m);
+  }
+  std::sort(out.begin(), out.end(), [](const ImuMeasurement& a, const ImuMeasurement& b) { return a.time_s < b.time_s; });
   return out;
 }
 

@@ -16,7 +16,8 @@ ImuMeasurement toImuMeasurement(const core::PassRecord::ImuSample& sample);
 
 /// The IMU samples of a recorded pass that the fusion uses: every sample of the record, i.e.
 /// the recorder's pre-roll before START (the sensor's rest before the pass, which calibrates
-/// the gyro) through the rest after END that the recorder waits for (PassEndConfig).
+/// the gyro) through the rest after END that the recorder waits for (PassEndConfig), in time
+/// order; a sample the driver held back (PassRecord::imu_dropped_s) is a NaN sample there.
 std::vector<ImuMeasurement> passImuSamples(const core::PassRecord& record);
 
 /// The sensor trajectory of a recorded pass: TrajectoryFusion on passImuSamples(). Throws

@@ -101,7 +101,8 @@ std::vector<std::string> describeFlags(uint32_t f) {
   if (f & kGapInMotion) d.push_back("gap in motion: a sample step longer than max_gap_s during a motion");
   if (f & kAccelSaturated) d.push_back("accelerometer saturated during a motion");
   if (f & kGyroSaturated) d.push_back("gyroscope saturated during a motion: attitude suspect");
-  if (f & kInvalidSamplesDropped) d.push_back("NaN, infinite or impossible samples were dropped");
+  if (f & kInvalidSamplesDropped)
+    d.push_back("invalid samples were dropped (NaN, infinite, impossible, or held back by the driver as saturated)");
   if (f & kClockJumpDropped) d.push_back("samples with stamps far in the past were dropped");
   if (f & kReordered) d.push_back("out-of-order samples were sorted by stamp");
   if (f & kDuplicateStamps) d.push_back("copies were dropped or samples sharing a stamp were spread in time");
