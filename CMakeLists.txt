@@ -24,7 +24,6 @@ option(SOILBIN_CORE_ONLY "build only the ROS-free core libraries and unit tests"
 # Areas to leave out of this build (e.g. -DSOILBIN_SKIP_AREAS="dem;fusion" while they are
 # being rewritten); empty in every shipped build.
 set(SOILBIN_SKIP_AREAS "" CACHE STRING "core areas not to build")
-get_filename_component(SOILBIN_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" ABSOLUTE)
 
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)

@@ -16,6 +16,8 @@ PACKAGES=(
   liblcm-dev liblcm-bin iproute2
   # core libraries
   libeigen3-dev libyaml-cpp-dev libnlopt-cxx-dev
+  # the fusion tests read their gzip-compressed recordings with zlib
+  zlib1g-dev
   # tests, benchmarks, screenshots, report
   libgtest-dev libgmock-dev libbenchmark-dev xvfb x11-apps imagemagick
   python3-matplotlib python3-numpy python3-yaml

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Accuracy of the fusion on real recordings with known motion (issue #3, FUSION.md §3, §6).
-// Data: shared/data/imu/ (BROAD CC BY 4.0, x-io MIT, AirbrakesV2 MIT), read in place.
+// Data: test/data/imu/ (BROAD CC BY 4.0, x-io MIT, AirbrakesV2 MIT; origin, cut and licence
+// in each folder's README.md), gzip-compressed, read with zlib.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -202,7 +203,7 @@ FusionConfig walkConfig() {
 }
 
 TEST(FusionXioWalk, LoopClosureAndFarBetterThanNaive) {
-  const auto samples = testdata::loadXioCsv("xio_gait_tracking/short_walk.csv");
+  const auto samples = testdata::loadXioCsv("xio_gait_tracking/short_walk.csv.gz");
   const auto cfg = walkConfig();
   const FusionResult r = TrajectoryFusion::fuse(samples, cfg);
   ComputeOptions naive_opt;
@@ -265,7 +266,7 @@ TEST(FusionBroad, FullEpisodesAreFlaggedLongMotionAndStayFinite) {
 }
 
 void airbrakesClosure(const char* file) {
-  const auto samples = testdata::loadAirbrakesCsv(std::string("airbrakes/") + file);
+  const auto samples = testdata::loadAirbrakesCsv(std::string("airbrakes/") + file + ".gz");
   FusionConfig cfg;  // project defaults
   cfg.input.accel_range_mps2 = 0.0;  // full scale of the logged IMU unknown: driver flags only
   cfg.input.gyro_range_radps = 0.0;
@@ -291,7 +292,7 @@ TEST(FusionAirbrakes, ZminusClosureBelow40mm) { airbrakesClosure("zminus.csv"); 
 
 TEST(FusionXioSensorData, JitteryStampsGyroAttitudePredictsFinalRestGravity) {
   // 100 Hz with dt from 7.6 to 30 ms and hand rotations up to 365 °/s, rests at both ends.
-  const auto samples = testdata::loadXioCsv("xio_fusion/sensor_data.csv");
+  const auto samples = testdata::loadXioCsv("xio_fusion/sensor_data.csv.gz");
   FusionConfig cfg;
   cfg.input.accel_range_mps2 = 0.0;
   cfg.input.gyro_range_radps = 2000.0 * M_PI / 180.0;

@@ -1,8 +1,11 @@
 // SPDX-License-Identifier: MIT
 #include "fusion_test_data.h"
 
+#include <zlib.h>
+
+#include <cerrno>
 #include <cmath>
-#include <fstream>
+#include <cstring>
 #include <sstream>
 #include <stdexcept>
 
@@ -18,94 +21,127 @@ std::vector<std::string> splitCsv(const std::string& line) {
   return out;
 }
 
-double toNumber(const std::string& c) {
-  if (c.empty()) return std::nan("");
-  return std::stod(c);
+/// The whole text of a gzip file (gzread passes a plain file through unchanged).
+std::string readGzip(const std::string& path) {
+  gzFile f = gzopen(path.c_str(), "rb");
+  if (!f) throw std::runtime_error("cannot open test data " + path + ": " + std::strerror(errno));
+  std::string text;
+  char buf[1 << 16];
+  int n = 0;
+  while ((n = gzread(f, buf, sizeof buf)) > 0) text.append(buf, static_cast<std::size_t>(n));
+  int code = Z_OK;
+  const std::string error = n < 0 ? gzerror(f, &code) : "";
+  gzclose(f);
+  if (n < 0) throw std::runtime_error("test data " + path + ": corrupt gzip stream (" + error + ")");
+  if (text.empty()) throw std::runtime_error("test data " + path + " is empty");
+  return text;
 }
 
-std::ifstream openData(const std::string& relative, std::vector<std::string>& header) {
-  const std::string path = imuDataPath(relative);
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot open test data " + path);
-  std::string line;
-  std::getline(in, line);
-  if (!line.empty() && line.back() == '\r') line.pop_back();
-  header = splitCsv(line);
-  return in;
-}
+/// A CSV file of test/data/imu/ read row by row; errors name the file and the row.
+class CsvReader {
+ public:
+  explicit CsvReader(const std::string& relative) : path_(imuDataPath(relative)), in_(readGzip(path_)) {
+    std::string line;
+    std::getline(in_, line);
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    header_ = splitCsv(line);
+  }
+  /// Next row's cells; false at the end of the file.
+  bool next(std::vector<std::string>& cells) {
+    std::string line;
+    if (!std::getline(in_, line)) return false;
+    ++row_;
+    cells = splitCsv(line);
+    return true;
+  }
+  std::size_t column(const std::string& name) const {
+    for (std::size_t i = 0; i < header_.size(); ++i)
+      if (header_[i] == name) return i;
+    throw std::runtime_error(path_ + ": no column " + name);
+  }
+  /// Number in a cell (an empty cell is NaN).
+  double number(const std::string& cell) const {
+    if (cell.empty()) return std::nan("");
+    try {
+      return std::stod(cell);
+    } catch (const std::exception&) {
+      throw std::runtime_error(where() + ": not a number: '" + cell + "'");
+    }
+  }
+  std::string where() const { return path_ + " row " + std::to_string(row_); }
 
-std::size_t column(const std::vector<std::string>& header, const std::string& name) {
-  for (std::size_t i = 0; i < header.size(); ++i)
-    if (header[i] == name) return i;
-  throw std::runtime_error("test data: no column " + name);
-}
+ private:
+  std::string path_;
+  std::istringstream in_;
+  std::vector<std::string> header_;
+  int row_ = 0;
+};
 
 }  // namespace
 
 std::string imuDataPath(const std::string& relative) {
-  return std::string(SOILBIN_SHARED_DIR) + "/data/imu/" + relative;
+  return std::string(SOILBIN_SOURCE_DIR) + "/test/data/imu/" + relative;
 }
 
 BroadEpisode loadBroadEpisode(int episode) {
-  std::vector<std::string> header;
-  auto in = openData("broad/broad14_episode" + std::to_string(episode) + ".csv", header);
+  CsvReader csv("broad/broad14_episode" + std::to_string(episode) + ".csv.gz");
   BroadEpisode e;
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.empty()) continue;
-    const auto c = splitCsv(line);
-    if (c.size() < 14) throw std::runtime_error("BROAD episode: short row");
+  std::vector<std::string> c;
+  while (csv.next(c)) {
+    if (c.empty() || (c.size() == 1 && c[0].empty())) continue;
+    if (c.size() < 14) throw std::runtime_error(csv.where() + ": " + std::to_string(c.size()) + " cells, 14 needed");
     ImuMeasurement m;
-    m.time_s = toNumber(c[0]);
-    m.gyro_radps = {toNumber(c[1]), toNumber(c[2]), toNumber(c[3])};
-    m.accel_mps2 = {toNumber(c[4]), toNumber(c[5]), toNumber(c[6])};
+    m.time_s = csv.number(c[0]);
+    m.gyro_radps = {csv.number(c[1]), csv.number(c[2]), csv.number(c[3])};
+    m.accel_mps2 = {csv.number(c[4]), csv.number(c[5]), csv.number(c[6])};
     e.imu.push_back(m);
-    e.omc_position_m.emplace_back(toNumber(c[7]), toNumber(c[8]), toNumber(c[9]));
-    e.omc_q_ws.emplace_back(toNumber(c[10]), toNumber(c[11]), toNumber(c[12]), toNumber(c[13]));
+    e.omc_position_m.emplace_back(csv.number(c[7]), csv.number(c[8]), csv.number(c[9]));
+    e.omc_q_ws.emplace_back(csv.number(c[10]), csv.number(c[11]), csv.number(c[12]), csv.number(c[13]));
   }
   return e;
 }
 
 std::vector<ImuMeasurement> loadXioCsv(const std::string& relative) {
-  std::vector<std::string> header;
-  auto in = openData(relative, header);
+  CsvReader csv(relative);
   const double deg = M_PI / 180.0;
   std::vector<ImuMeasurement> out;
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.empty()) continue;
-    const auto c = splitCsv(line);
-    if (c.size() < 7) throw std::runtime_error("x-io csv: short row");
+  std::vector<std::string> c;
+  while (csv.next(c)) {
+    if (c.empty() || (c.size() == 1 && c[0].empty())) continue;
+    if (c.size() < 7) throw std::runtime_error(csv.where() + ": " + std::to_string(c.size()) + " cells, 7 needed");
     ImuMeasurement m;
-    m.time_s = toNumber(c[0]);
-    m.gyro_radps = Eigen::Vector3d(toNumber(c[1]), toNumber(c[2]), toNumber(c[3])) * deg;
-    m.accel_mps2 = Eigen::Vector3d(toNumber(c[4]), toNumber(c[5]), toNumber(c[6])) * kStandardGravity;
+    m.time_s = csv.number(c[0]);
+    m.gyro_radps = Eigen::Vector3d(csv.number(c[1]), csv.number(c[2]), csv.number(c[3])) * deg;
+    m.accel_mps2 = Eigen::Vector3d(csv.number(c[4]), csv.number(c[5]), csv.number(c[6])) * kStandardGravity;
     out.push_back(m);
   }
   return out;
 }
 
 std::vector<ImuMeasurement> loadAirbrakesCsv(const std::string& relative) {
-  std::vector<std::string> header;
-  auto in = openData(relative, header);
-  const std::size_t it = column(header, "timestamp");
-  const std::size_t ia = column(header, "scaledAccelX");
-  const std::size_t ig = column(header, "scaledGyroX");
+  CsvReader csv(relative);
+  const std::size_t it = csv.column("timestamp");
+  const std::size_t ia = csv.column("scaledAccelX");
+  const std::size_t ig = csv.column("scaledGyroX");
   std::vector<ImuMeasurement> out;
-  std::string line;
+  std::vector<std::string> c;
   long long t0_ns = 0;
   bool first = true;
-  while (std::getline(in, line)) {
-    const auto c = splitCsv(line);
-    if (c.size() <= ig + 2 || c[ia].empty()) continue;
-    const long long ns = std::stoll(c[it]);
+  while (csv.next(c)) {
+    if (c.size() <= ig + 2 || c[ia].empty()) continue;  // estimator rows carry no raw sample
+    long long ns = 0;
+    try {
+      ns = std::stoll(c[it]);
+    } catch (const std::exception&) {
+      throw std::runtime_error(csv.where() + ": bad timestamp '" + c[it] + "'");
+    }
     if (first) t0_ns = ns;
     first = false;
     ImuMeasurement m;
     m.time_s = static_cast<double>(ns - t0_ns) * 1e-9;
     m.accel_mps2 =
-        Eigen::Vector3d(toNumber(c[ia]), toNumber(c[ia + 1]), toNumber(c[ia + 2])) * kStandardGravity;
-    m.gyro_radps = Eigen::Vector3d(toNumber(c[ig]), toNumber(c[ig + 1]), toNumber(c[ig + 2]));
+        Eigen::Vector3d(csv.number(c[ia]), csv.number(c[ia + 1]), csv.number(c[ia + 2])) * kStandardGravity;
+    m.gyro_radps = Eigen::Vector3d(csv.number(c[ig]), csv.number(c[ig + 1]), csv.number(c[ig + 2]));
     out.push_back(m);
   }
   return out;

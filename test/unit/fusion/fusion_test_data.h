@@ -11,10 +11,11 @@
 
 namespace soilbin_twin::fusion::testdata {
 
-/// Absolute path of a file under shared/data/imu/.
+/// Absolute path of a file under test/data/imu/ of the source tree (test/data/imu/README.md
+/// gives each recording's origin and licence).
 std::string imuDataPath(const std::string& relative);
 
-/// A BROAD episode (shared/data/imu/broad/broad14_episode*.csv, CC BY 4.0): IMU samples plus
+/// A BROAD episode (test/data/imu/broad/broad14_episode*.csv.gz, CC BY 4.0): IMU samples plus
 /// the optical motion capture (lab frame, z up) at every sample.
 struct BroadEpisode {
   std::vector<ImuMeasurement> imu;
@@ -23,6 +24,9 @@ struct BroadEpisode {
 };
 BroadEpisode loadBroadEpisode(int episode);
 
+/// The loaders read gzip-compressed CSV (`relative` names the .csv.gz file) and throw
+/// std::runtime_error naming the file when it is missing, corrupt or short.
+///
 /// x-io CSV (Gait-Tracking short_walk.csv, Fusion sensor_data.csv): time [s], gyro [°/s],
 /// accelerometer [g]; extra columns are ignored.
 std::vector<ImuMeasurement> loadXioCsv(const std::string& relative);
