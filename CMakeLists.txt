@@ -3,7 +3,8 @@ cmake_minimum_required(VERSION 3.16)
 cmake_policy(SET CMP0057 NEW)  # IN_LIST
 project(soilbin_twin CXX C)
 
-# PITFALL (ROS-DEBIAN.md): a pyenv/venv python3 earlier in PATH breaks catkin and pluginlib.
+# PITFALL (docs/ROS-DEBIAN.md §3): a pyenv/venv python3 earlier in PATH breaks catkin and
+# pluginlib.
 foreach(_v PYTHON_EXECUTABLE Python3_EXECUTABLE)
   if(NOT DEFINED ${_v} AND EXISTS /usr/bin/python3)
     set(${_v} /usr/bin/python3 CACHE FILEPATH "system python3 (Debian ROS)")

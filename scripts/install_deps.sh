@@ -7,7 +7,7 @@ set -euo pipefail
 PACKAGES=(
   # build
   cmake g++ make pkg-config
-  # ROS 1 as packaged by Debian 12 (ROS-DEBIAN.md §1)
+  # ROS 1 as packaged by Debian 12 (docs/ROS-DEBIAN.md §1)
   ros-core-dev python3-rostest rosbash libtf2-ros-dev librviz-dev rviz
   libdiagnostic-msgs-dev libtopic-tools-dev
   python3-geometry-msgs python3-sensor-msgs python3-nav-msgs python3-visualization-msgs

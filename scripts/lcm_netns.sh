@@ -2,7 +2,7 @@
 # SPDX-License-Identifier: MIT
 # Run a command in a private network namespace whose loopback carries multicast, so
 # LCM's default URL (udpm://239.255.76.67:7667?ttl=0) works and no packet can leave
-# this host (ROS-DEBIAN.md §9). Needs root (or sudo). Everything the command starts —
+# this host (docs/ROS-DEBIAN.md §9). Needs root (or sudo). Everything the command starts —
 # roscore, the drivers, the virtual bin — lives in the namespace and talks over its lo.
 #   scripts/lcm_netns.sh COMMAND [ARGS...]
 # Exit status: the command's; 77 when no namespace can be made (tests report "skipped").

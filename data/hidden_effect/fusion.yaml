@@ -1,6 +1,6 @@
 # Made by scripts/make_hidden_dataset.sh from config/fusion.yaml.
 # SPDX-License-Identifier: MIT
-# IMU trajectory fusion (soilbin_twin::fusion::FusionConfig, FUSION.md §5). Every key is
+# IMU trajectory fusion (soilbin_twin::fusion::FusionConfig, docs/FUSION.md §5). Every key is
 # optional; the values below are the defaults. Numbers use "1.0e-4" (rosparam's YAML 1.1
 # reads 1e-4 as text).
 fusion:

@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: MIT
 # LCM wire types (msg/lcm/*.lcm), generated with lcm-gen at build time into
 # ${CMAKE_BINARY_DIR}/lcmtypes/soilbin_lcm/*.hpp. Target: soilbin_lcmtypes (INTERFACE).
-# PITFALL (ROS-DEBIAN.md §9): Debian's lcm.pc requires glib-dev; find the library directly.
+# PITFALL (docs/ROS-DEBIAN.md §9): Debian's lcm.pc requires glib-dev; find the library directly.
 include_guard(GLOBAL)
 find_library(LCM_LIBRARY lcm REQUIRED)
 find_path(LCM_INCLUDE_DIR lcm/lcm-cpp.hpp REQUIRED)

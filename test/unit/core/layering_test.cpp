@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// STYLE.md §1: core libraries never include ROS headers. This test reads every source
+// docs/STYLE.md §1: core libraries never include ROS headers. This test reads every source
 // of the core areas and fails on any ROS, tf2, rosbag, message, XmlRpc include or
 // ROS_* logging macro.
 #include <gtest/gtest.h>

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Closed-form checks of the hysteretic spring (PHYSICS.md 1.1) on the whole engine: a
+// Closed-form checks of the hysteretic spring (docs/PHYSICS.md §1.1) on the whole engine: a
 // head-on collision of two spheres and a sphere-wall impact, forces measured from the
 // velocity change of each step (F = m dv / dt of the symplectic Euler update).
 #include <gtest/gtest.h>
@@ -83,7 +83,7 @@ TEST(HystereticSpring, ClosedFormsSphereSphere) {
   EXPECT_NEAR(c.residual_overlap / (dmax * (1 - e * e)), 1.0, 0.01);
   EXPECT_NEAR(c.contact_time / (kPi / 2 * (std::sqrt(mstar / k1) + std::sqrt(mstar / k2))), 1.0, 0.01);
   EXPECT_NEAR(c.rebound, e, 0.01 * e);
-  // PHYSICS.md 1.1 numbers: dmax = 0.109 mm, Fmax = 19.1 N, t_c = 274 us
+  // docs/PHYSICS.md §1.1 numbers: dmax = 0.109 mm, Fmax = 19.1 N, t_c = 274 us
   EXPECT_NEAR(dmax, 0.109e-3, 0.001e-3);
   EXPECT_NEAR(v * std::sqrt(mstar * k1), 19.1, 0.1);
 }

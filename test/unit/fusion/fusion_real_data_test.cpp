@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
-// Accuracy of the fusion on real recordings with known motion (issue #3, FUSION.md §3, §6).
-// Data: test/data/imu/ (BROAD CC BY 4.0, x-io MIT, AirbrakesV2 MIT; origin, cut and licence
-// in each folder's README.md), gzip-compressed, read with zlib.
+// Accuracy of the fusion on real recordings with known motion (issue #3, docs/FUSION.md
+// §3, §6). Data: test/data/imu/ (BROAD CC BY 4.0, x-io MIT, AirbrakesV2 MIT; origin, cut and
+// licence in test/data/imu/README.md and beside each recording), gzip-compressed, read with zlib.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -33,13 +33,13 @@ double percentile(std::vector<double> v, double p) {
 }
 
 // ---------------------------------------------------------------------------------------
-// BROAD trial 14 under project-like conditions (FUSION.md §3): resampled to 150 Hz by linear
-// interpolation, accelerometer quantised to 1 mg, gyroscope to 125 °/s over 16 bits; gyro bias
-// and |g| from the episode's initial rest; initial orientation and both boundary velocities
-// from the OMC; orientation from the gyro only inside the window.
+// BROAD trial 14 under project-like conditions (docs/FUSION.md §3): resampled to 150 Hz by
+// linear interpolation, accelerometer quantised to 1 mg, gyroscope to 125 °/s over 16 bits;
+// gyro bias and |g| from the episode's initial rest; initial orientation and both boundary
+// velocities from the OMC; orientation from the gyro only inside the window.
 //
-// Per window, both estimates use the same samples and the same calibration (FUSION.md §6,
-// "the same data with the same rest calibration"):
+// Per window, both estimates use the same samples and the same calibration
+// (docs/FUSION.md §6, "the same samples with the same rest calibration"):
 //  * de-drift: earth-frame acceleration q a - |g| z, q from the OMC orientation at the window
 //    start propagated by the gyro minus the rest bias, |g| = |mean accel| of the initial rest;
 //    integrated from the OMC start velocity by KinematicSmoother with the OMC end velocity as
@@ -243,7 +243,7 @@ TEST(FusionXioWalk, LoopClosureAndFarBetterThanNaive) {
 
 TEST(FusionBroad, FullEpisodesAreFlaggedLongMotionAndStayFinite) {
   // 20-30 s of vigorous hand motion between rests, far beyond the few seconds the method is
-  // meant for (FUSION.md §3): the result must say so (kLongMotion), not crash or hide it.
+  // meant for (docs/FUSION.md §3): the result must say so (kLongMotion), not crash or hide it.
   for (int ep = 1; ep <= 4; ++ep) {
     const auto e = testdata::loadBroadEpisode(ep);
     FusionConfig cfg;

@@ -123,8 +123,8 @@ TEST(FusionSynthetic, EndErrorMedianBelow3PercentP90Below5Percent) {
 }
 
 TEST(FusionSynthetic, PathRmsAndPerAxisEndErrorsWithinFusionMdGoals) {
-  // FUSION.md §6: path RMSE <= 2 % of the path; vertical <= 10 mm (resolve the 20-140 mm lift),
-  // lateral <= 15 mm; checked at the 90th percentile.
+  // docs/FUSION.md §6: path RMSE <= 2 % of the path; vertical <= 10 mm (resolve the 20-140 mm
+  // lift), lateral <= 15 mm; checked at the 90th percentile.
   const auto& pe = passes();
   std::printf("path RMS median %.2f %%, p90 %.2f %%; |vertical| p90 %.1f mm; |lateral| p90 %.1f mm\n",
               percentile(pe.rms_percent, 50), percentile(pe.rms_percent, 90),
