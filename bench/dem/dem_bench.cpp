@@ -2,7 +2,8 @@
 // DEM benchmark: the reference scene of issue 4 (about 20 000 spheres settled in a
 // 0.6 x 0.3 x 0.35 m bin, the paper's soil parameters, dt = 20 % of the Rayleigh step),
 // case "bed" (settled bed, no tool) and case "tool" (a 10 x 50 mm tine, 0.15 m deep, pulled
-// at 0.5 m/s in +x; the same geometry as ../shared/bench/liggghts/in.bench_tool).
+// at 0.5 m/s in +x; the same geometry as bench/dem/liggghts/in.bench_tool, described in
+// bench/dem/README.md).
 // Prints particle-steps per second, bytes per particle and the tool force (mean of 10
 // samples every 100 steps, as the LIGGGHTS deck's fix ave/time 10 10 100).
 //

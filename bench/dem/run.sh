@@ -1,8 +1,9 @@
 #!/bin/bash
 # SPDX-License-Identifier: MIT
 # Benchmark of the soilbin DEM engine against Debian's LIGGGHTS on the same scene: the
-# settled 20 000-sphere bed of ../shared/bench/liggghts (in.deposit) with the tine of
-# in.bench_tool pulled at 0.5 m/s, 0.15 m deep, dt = 9.2e-6 s. Our engine runs at 1 and 2
+# settled 20 000-sphere bed that LIGGGHTS deposits with the decks of bench/dem/liggghts/
+# (in.deposit), with the tine of in.bench_tool pulled at 0.5 m/s, 0.15 m deep,
+# dt = 9.2e-6 s (geometry and models: bench/dem/README.md). Our engine runs at 1 and 2
 # OpenMP threads on the very bed LIGGGHTS deposited (bed_xyzr.txt), LIGGGHTS at 1 and 2
 # MPI ranks, in REPS alternating rounds (medians reported). Prints particle-steps/s, bytes
 # per particle, the ratios and the tool forces:
@@ -12,21 +13,26 @@
 # density (paper: 1402 and 1009 kg/m^3).
 #
 # Usage: [REPS=3] bench/dem/run.sh [NSTEPS=2000] [BUILD_DIR=/tmp/build_dem]
-# The LIGGGHTS deposit (about 5 min) and our beds are cached in $WORK between runs.
+# The LIGGGHTS deposit (about 5 min) and our beds are cached between runs in a folder of
+# $SOILBIN_BENCH_WORK (default /tmp/soilbin_dem_bench_run) named after the decks' checksum,
+# so a changed deck deposits a new bed.
 set -euo pipefail
 NSTEPS=${1:-2000}
 BUILD=$(cd "${2:-/tmp/build_dem}" && pwd)
 REPO=$(cd "$(dirname "$0")/../.." && pwd)
-SHARED=$(cd "$REPO/../shared/bench/liggghts" && pwd)
-WORK=${SOILBIN_BENCH_WORK:-/tmp/soilbin_dem_bench_run}
+DECKS=$REPO/bench/dem/liggghts
+DECKS_KEY=$(cat "$DECKS"/in.* "$DECKS"/make_tine_stl.sh | sha1sum | cut -c1-12)
+WORK=${SOILBIN_BENCH_WORK:-/tmp/soilbin_dem_bench_run}/decks_$DECKS_KEY
 BENCH=$BUILD/bench/dem/dem_bench
 [ -x "$BENCH" ] || BENCH=$BUILD/devel/lib/soilbin_twin/dem_bench  # the catkin build (make bench)
 [ -x "$BENCH" ] || BENCH=$BUILD/bench_dem/dem_bench  # a build driven from another top level
 [ -x "$BENCH" ] || { echo "build dem_bench first: cmake --build $BUILD --target dem_bench" >&2; exit 1; }
+command -v liggghts > /dev/null ||
+  { echo "liggghts not found: install the Debian packages liggghts and openmpi-bin (scripts/install_deps.sh)" >&2; exit 1; }
 mkdir -p "$WORK"
-cp "$SHARED"/in.* "$SHARED"/make_stl.py "$WORK"/
+cp "$DECKS"/in.* "$WORK"/
 cd "$WORK"
-[ -f tine.stl ] || python3 make_stl.py . > /dev/null
+[ -f tine.stl ] || bash "$DECKS/make_tine_stl.sh" tine.stl
 if [ ! -f bed.restart ]; then
   echo "LIGGGHTS deposit (once, about 5 min) ..."
   liggghts -in in.deposit -log log.deposit > out.deposit 2>&1

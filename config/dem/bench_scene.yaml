@@ -1,7 +1,9 @@
 # SPDX-License-Identifier: MIT
 # Reference benchmark scene (issue 4): about 20 000 spheres settled in a 0.6 x 0.3 x 0.35 m
 # bin, the paper's soil parameters (Tables 1-2), dt = 20 % of the Rayleigh step (9.18e-6 s).
-# The same bed as the LIGGGHTS decks in ../shared/bench/liggghts/ (in.deposit).
+# The bin and radius range of the LIGGGHTS decks in bench/dem/liggghts/ (in.deposit);
+# bench/dem/run.sh times it on the bed LIGGGHTS deposits and, with BULK=1, deposits this
+# scene's own bed (bench/dem/README.md).
 dem:
   materials_file: paper_materials_spheres.yaml
   time_step_fraction_of_rayleigh: 0.2    # (0, 1]: EDEM-style fraction of the Rayleigh step

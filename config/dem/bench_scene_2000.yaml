@@ -1,7 +1,8 @@
 # SPDX-License-Identifier: MIT
 # Reference benchmark scene (issue 4): about 20 000 spheres settled in a 0.6 x 0.3 x 0.35 m
 # bin, the paper's soil parameters (Tables 1-2) with 2000 kg/m^3 solids density (dt 7.6e-6 s).
-# The same bed as the LIGGGHTS decks in ../shared/bench/liggghts/ (in.deposit).
+# The bin and radius range of the LIGGGHTS decks in bench/dem/liggghts/ (in.deposit);
+# bench/dem/run.sh deposits it with BULK=1 for the bulk density (bench/dem/README.md).
 dem:
   materials_file: paper_materials_spheres_2000.yaml
   time_step_fraction_of_rayleigh: 0.2    # (0, 1]: EDEM-style fraction of the Rayleigh step

@@ -1,8 +1,8 @@
 # SPDX-License-Identifier: MIT
-# bench_scene.yaml with the contact model of the LIGGGHTS decks (../shared/bench/liggghts/
+# bench_scene.yaml with the contact model of the LIGGGHTS decks (bench/dem/liggghts/
 # in.materials: hooke/hysteresis + sjkr + epsd2, no particle-wall cohesion) instead of the
 # paper's EDEM model, so that bench/dem/run.sh can tell the two engines' tool forces apart
-# from the two models' (README of that folder, "Which models match"):
+# from the two models' (bench/dem/README.md, "The two contact models"):
 # - rolling: epsd (elastic-plastic spring, torque capped at mu_r R* F_n with R* = r/2 for
 #   equal spheres, as LIGGGHTS) instead of EDEM's constant torque mu_r F_n R_i;
 # - cohesion area: the geometric lens (sjkr) instead of EDEM's original 2 pi R delta;

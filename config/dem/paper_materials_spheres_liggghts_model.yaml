@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: MIT
 # The paper's materials (Table 1) and pairs (Table 2) mapped the way the LIGGGHTS decks of
-# ../shared/bench/liggghts/in.materials model them, for the tool-force comparison of
+# bench/dem/liggghts/in.materials model them, for the tool-force comparison of
 # bench/dem/run.sh (scene bench_scene_liggghts_model.yaml): no particle-wall cohesion
 # (cohesionEnergyDensity 0 for walls there). Everything else is paper_materials_spheres.yaml.
 # Numbers are written 2.1e+9 / 1.0e-5 style: rosparam's YAML 1.1 reads 2.1e9 as text.
