@@ -157,8 +157,27 @@ std::vector<Finding> scanTree(const fs::path& root, const std::vector<std::strin
   return out;
 }
 
-/// Files of the checkout: tracked ones plus new ones git does not ignore.
+/// Files of a source tree without git (an exported tarball): everything except the build
+/// folders and hidden entries that .gitignore keeps out of a checkout.
+std::vector<std::string> walkedFiles(const fs::path& root) {
+  std::vector<std::string> files;
+  for (auto it = fs::recursive_directory_iterator(root); it != fs::recursive_directory_iterator(); ++it) {
+    const std::string name = it->path().filename().string();
+    const bool skip = name.rfind('.', 0) == 0 || name.rfind("build", 0) == 0 || name.rfind("_build", 0) == 0 ||
+                      name == "__pycache__";
+    if (it->is_directory() && skip) {
+      it.disable_recursion_pending();
+      continue;
+    }
+    if (it->is_regular_file() && name.rfind('.', 0) != 0) files.push_back(fs::relative(it->path(), root).string());
+  }
+  return files;
+}
+
+/// Files of the checkout: tracked ones plus new ones git does not ignore (the whole tree,
+/// build folders excepted, when the source is not a git checkout).
 std::vector<std::string> repositoryFiles(const fs::path& root) {
+  if (!fs::exists(root / ".git")) return walkedFiles(root);
   std::vector<std::string> files;
   const std::string cmd = "git -C '" + root.string() + "' ls-files -z --cached --others --exclude-standard 2>/dev/null";
   if (FILE* p = popen(cmd.c_str(), "r")) {
@@ -182,8 +201,8 @@ const std::vector<Finding>& checkoutFindings() {
     const fs::path root = SOILBIN_SOURCE_DIR;
     const auto files = repositoryFiles(root);
     if (files.size() < 100u)
-      throw std::runtime_error("git ls-files found " + std::to_string(files.size()) + " files under " +
-                               root.string() + " (is it a git checkout?)");
+      throw std::runtime_error("found only " + std::to_string(files.size()) + " files under " + root.string() +
+                               " (git ls-files failed?)");
     return scanTree(root, files);
   }();
   return findings;
@@ -266,6 +285,14 @@ TEST_F(PlantedTree, AcceptsCitationsThatResolve) {
   EXPECT_TRUE(scanLine("// " + md("../../docs/PHYSICS") + " §1").empty());   // relative to the file
   EXPECT_TRUE(scanLine("// " + md("docs/PHYSICS") + ", the physics").empty());  // no section cited
   EXPECT_TRUE(scanLine("see `" + md("docs/PHYSICS") + "` §1.6 and (§5.3)").empty());
+}
+
+TEST_F(PlantedTree, WithoutGitTheTreeIsWalkedBuildFoldersExcepted) {
+  write("build/devel/x.h", "// " + std::string("..") + "/shared/generated\n");
+  write(".cache/y.txt", "z\n");
+  const auto files = walkedFiles(root_);
+  EXPECT_EQ(std::set<std::string>(files.begin(), files.end()),
+            (std::set<std::string>{md("docs/PHYSICS"), md("src/dem/README")}));
 }
 
 TEST_F(PlantedTree, SkipsBinaryFiles) {
