@@ -12,14 +12,14 @@
 # With BULK=1 it also deposits our own beds at 2900 and 2000 kg/m^3 and prints their bulk
 # density (paper: 1402 and 1009 kg/m^3).
 #
-# Usage: [REPS=3] bench/dem/run.sh [NSTEPS=2000] [BUILD_DIR=/tmp/build_dem]
+# Usage: [REPS=3] bench/dem/run.sh [NSTEPS=2000] [BUILD_DIR=build of this checkout]
 # The LIGGGHTS deposit (about 5 min) and our beds are cached between runs in a folder of
 # $SOILBIN_BENCH_WORK (default /tmp/soilbin_dem_bench_run) named after the decks' checksum,
 # so a changed deck deposits a new bed.
 set -euo pipefail
 NSTEPS=${1:-2000}
-BUILD=$(cd "${2:-/tmp/build_dem}" && pwd)
 REPO=$(cd "$(dirname "$0")/../.." && pwd)
+BUILD=$(cd "${2:-$REPO/build}" && pwd)
 DECKS=$REPO/bench/dem/liggghts
 DECKS_KEY=$(cat "$DECKS"/in.* "$DECKS"/make_tine_stl.sh | sha1sum | cut -c1-12)
 WORK=${SOILBIN_BENCH_WORK:-/tmp/soilbin_dem_bench_run}/decks_$DECKS_KEY
