@@ -7,7 +7,7 @@ set -euo pipefail
 PACKAGES=(
   # build
   cmake g++ make pkg-config
-  # ROS 1 as packaged by Debian 12 (ROS-DEBIAN.md §1)
+  # ROS 1 as packaged by Debian 12 (docs/ROS-DEBIAN.md §1)
   ros-core-dev python3-rostest rosbash libtf2-ros-dev librviz-dev rviz
   libdiagnostic-msgs-dev libtopic-tools-dev
   python3-geometry-msgs python3-sensor-msgs python3-nav-msgs python3-visualization-msgs
@@ -15,7 +15,11 @@ PACKAGES=(
   # hardware side
   liblcm-dev liblcm-bin iproute2
   # core libraries
-  libeigen3-dev libyaml-cpp-dev libnlopt-cxx-dev libcli11-dev
+  libeigen3-dev libyaml-cpp-dev libnlopt-cxx-dev
+  # command lines of soilbin and the programs (typed options, --help per subcommand)
+  libcli11-dev
+  # the fusion tests read their gzip-compressed recordings with zlib
+  zlib1g-dev
   # tests, benchmarks, screenshots, report
   libgtest-dev libgmock-dev libbenchmark-dev xvfb x11-apps imagemagick
   python3-matplotlib python3-numpy python3-yaml
