@@ -100,7 +100,7 @@ struct AttributionResult {
   std::string summary;                  ///< one readable paragraph
 };
 
-/// Attribute the observed residual to candidate effects (PHYSICS.md §5.3).
+/// Attribute the observed residual to candidate effects (docs/PHYSICS.md §5.3).
 ///
 /// Method. r = −d_baseline = (measured − baseline)/scale is what the twin lacks; a present
 /// effect k with parameter a_k would add a_k·s_k. With Σ from the noise floor:

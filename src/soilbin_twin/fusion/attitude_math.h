@@ -11,10 +11,10 @@
 namespace soilbin_twin::fusion {
 
 /// Quaternion conventions: Hamilton, `q_ws` rotates sensor-frame vectors into the world frame
-/// (body with respect to world, STYLE.md §3); the world frame is z up.
+/// (body with respect to world, docs/STYLE.md §3); the world frame is z up.
 
 /// Unit quaternion of the rotation vector `rotation_rad` (axis * angle [rad]), closed form
-/// (OpenShoe's mechanisation, FUSION.md §1.5).
+/// (OpenShoe's mechanisation, docs/FUSION.md §1.5).
 Eigen::Quaterniond quaternionFromRotationVector(const Eigen::Vector3d& rotation_rad);
 /// Rotation vector [rad] of a unit quaternion (angle in [0, pi]).
 Eigen::Vector3d rotationVectorFromQuaternion(const Eigen::Quaterniond& q);

@@ -17,7 +17,7 @@ struct InputConfig {
   /// Gyroscope full scale [rad/s] (125 °/s); 0 = unknown (only driver flags).
   double gyro_range_radps = 2.181661564992912;
   /// A sample with any axis at or above this fraction of full scale counts as saturated
-  /// (98 %, as x-io Fusion's overrange detection, FUSION.md §1.1).
+  /// (98 %, as x-io Fusion's overrange detection, docs/FUSION.md §1.1).
   double saturation_fraction = 0.98;
   /// A step between consecutive samples longer than this is a gap [s]; a gap inside a
   /// motion sets QualityFlag::kGapInMotion (the integration still bridges it linearly).
@@ -34,7 +34,7 @@ struct InputConfig {
   std::vector<std::string> validate() const;
 };
 
-/// Rest (zero-velocity) detector, SHOE/VQF style (FUSION.md §1.5, §1.6): a sample is quiet
+/// Rest (zero-velocity) detector, SHOE/VQF style (docs/FUSION.md §1.5, §1.6): a sample is quiet
 /// when, over a centred window, the mean |gyro| is below `gyro_threshold_radps`, the
 /// accelerometer spread sqrt(trace(cov(a))) is below `accel_std_threshold_mps2` and
 /// | |mean a| - g | is below `accel_magnitude_tolerance_mps2`. Quiet runs shorter than
@@ -86,7 +86,7 @@ enum class GyroBiasModel {
 };
 
 /// How the tilt (roll/pitch) is corrected from the accelerometer. Only rests are used: the
-/// accelerometer is never trusted while moving (FUSION.md §3: that is worse here).
+/// accelerometer is never trusted while moving (docs/FUSION.md §3: that is worse here).
 enum class TiltCorrection {
   kNone,     ///< gyro only after the initial alignment
   kPerRest,  ///< re-level at every rest, spreading the correction linearly over the motion
@@ -130,7 +130,7 @@ struct AttitudeConfig {
   std::vector<std::string> validate() const;
 };
 
-/// Rauch-Tung-Striebel smoother of position and velocity (per axis, FUSION.md §1.5) driven by
+/// Rauch-Tung-Striebel smoother of position and velocity (per axis, docs/FUSION.md §1.5) driven by
 /// the earth-frame acceleration, with zero-velocity updates at rests and an optional known
 /// end position. With white acceleration error and exact zero-velocity updates its velocity
 /// correction within a motion is exactly the linear de-drift of x-io Gait-Tracking.

@@ -10,7 +10,7 @@ namespace soilbin_twin::fusion {
 /// Conventions: `accel_mps2` is the specific force f = R_ws^T (a_w - g_w), so a sensor at
 /// rest reads +|g| along its up axis; `gyro_radps` is the body angular rate of the sensor
 /// frame with respect to the world, expressed in the sensor frame. The magnetometer is
-/// optional (off near the steel tool, FUSION.md §5): when AttitudeConfig::use_magnetometer is
+/// optional (off near the steel tool, docs/FUSION.md §5): when AttitudeConfig::use_magnetometer is
 /// set, valid samples of the calibration rest fix the initial heading.
 struct ImuMeasurement {
   double time_s = 0.0;                                   ///< sample time [s], any origin

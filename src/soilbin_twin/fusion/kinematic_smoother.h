@@ -28,7 +28,7 @@ struct KinematicTrack {
 };
 
 /// Kalman filter plus Rauch-Tung-Striebel smoother of [p, v] per axis, driven by a known
-/// acceleration with white error of density q (FUSION.md §1.5, OpenShoe's smoothed ZUPT INS,
+/// acceleration with white error of density q (docs/FUSION.md §1.5, OpenShoe's smoothed ZUPT INS,
 /// reduced to the translational states):
 ///   x_k = F x_{k-1} + B ā,  F = [1 dt; 0 1],  B = [dt²/2; dt],  ā = (a_{k-1} + a_k)/2,
 ///   Q = q² [dt³/3 dt²/2; dt²/2 dt],

@@ -20,7 +20,7 @@ struct SampleInterval {
 };
 
 /// Finds quiet runs (candidate rests) in time-sorted samples. The statistic follows the
-/// stationary tests of VQF and OpenShoe's SHOE detector (FUSION.md §1.5, §1.6), evaluated over
+/// stationary tests of VQF and OpenShoe's SHOE detector (docs/FUSION.md §1.5, §1.6), evaluated over
 /// a centred window of RestDetectorConfig::window_s with per-sample stamps (irregular steps
 /// are fine):
 ///   quiet(k)  <=>  mean|w| < gyro_threshold_radps

@@ -367,7 +367,7 @@ FusionResult TrajectoryFusion::compute(const ComputeOptions& options) const {
     }
   } else {
     // Rest-only accelerometer correction (as the old x-io scheme: Kp > 0 at rest, Kp = 0 while
-    // moving, FUSION.md §1.2). At rest i the tilt left in the corrected attitude, R_i, is
+    // moving, docs/FUSION.md §1.2). At rest i the tilt left in the corrected attitude, R_i, is
     // measured from the rest's mean specific force; a fraction alpha_i of it is removed,
     // C_i = Exp(alpha_i Log R_i) C_{i-1}, with alpha_i = 1 for the calibration rest and rests
     // of at least min_level_rest_s, else 1 - exp(-d_i / level_time_constant_s). Between two

@@ -106,7 +106,7 @@ struct ComputeOptions {
   bool use_rest_constraints = true;
 };
 
-/// Rest → motion → rest trajectory of the IMU (issue #3, FUSION.md §5):
+/// Rest → motion → rest trajectory of the IMU (issue #3, docs/FUSION.md §5):
 ///  1. input checks and sorting (SampleBuffer);
 ///  2. quiet runs (RestDetector); the calibration rest is the first group of quiet runs that
 ///     are only twitches apart (motions shorter than min_motion_s) and last at least

@@ -73,7 +73,9 @@ TEST(MeasuredPass, AnUnconstrainedTrajectoryIsLeftOutAndReported) {
   EXPECT_FALSE(metrics.trajectory_mean_deviation_pct.has_value());
   const auto resolved = compare::resolveResiduals(m.signals, twin, cfg);
   for (std::size_t i = 0; i < resolved.residual.size(); ++i)
-    if (resolved.residual.groups[i] == "trajectory") EXPECT_FALSE(resolved.residual.valid[i]) << resolved.residual.names[i];
+    if (resolved.residual.groups[i] == "trajectory") {
+      EXPECT_FALSE(resolved.residual.valid[i]) << resolved.residual.names[i];
+    }
   // Asked for: the run stops, naming the bag and the reason.
   try {
     measuredPass(rec, nullptr, cfg, &fusion, TrajectoryUse::kRequired);
