@@ -229,7 +229,7 @@ def load_attribution(a, path):
         e = {"effect": text(c, "effect", path, w), "parameter": text(c, "parameter", path, w)}
         for k in ("score", "confidence", "fraction_alone", "fraction_joint"):
             e[k] = number(c.get(k), path, f"{w}.{k}")
-        for k in ("amplitude", "threshold"):
+        for k in ("amplitude", "threshold", "detectable_amplitude"):
             e[k] = number(c[k], path, f"{w}.{k}") if k in c else None
         for k, default in (("significant", False), ("detectable", True)):
             if not isinstance(c.get(k, default), bool):
@@ -279,7 +279,8 @@ def load_run(run_dir):
         raise ReportError(os.path.join(run_dir, "signals"), "directory not found (the pass signals)")
     run = {"versions": versions, "notes": [],
            "measured": load_signals(os.path.join(run_dir, "signals", "measured.yaml"),
-                                     "the measured pass set")}
+                                     "the measured pass set"),
+           "selection": load_selection(os.path.join(run_dir, "selection.yaml"))}
     for i, v in enumerate(versions):
         v["colour"] = VERSION_COLOURS[i % len(VERSION_COLOURS)]
         v["signals"] = load_signals(os.path.join(run_dir, "signals", f"{v['id']}.yaml"),
@@ -611,6 +612,47 @@ def fig_ranking(run, out_dir, written):
     return save(fig, out_dir, "effect_ranking.png", written), note
 
 
+def load_selection(path):
+    """selection.yaml of the run directory (soilbin_selection v1), or None when absent."""
+    if not os.path.isfile(path):
+        return None
+    doc = load_yaml(path, "soilbin_selection")
+    out = {"verdict": text(doc, "verdict", path, ""), "chosen": str(doc.get("chosen") or ""),
+           "ambiguous": bool(doc.get("ambiguous", False)),
+           "components": number(doc.get("components", float("nan")), path, "components"),
+           "penalty": number(doc.get("penalty_per_parameter", float("nan")), path, "penalty_per_parameter"),
+           "models": [], "differences": []}
+    for i, m in enumerate(seq(doc.get("models"), path, "models")):
+        w = f"models[{i}]"
+        if not isinstance(m, dict):
+            raise ReportError(path, f"{w}: expected a mapping")
+        out["models"].append({"model": text(m, "model", path, w), "parameter": str(m.get("parameter") or ""),
+                              **{k: number(m.get(k), path, f"{w}.{k}") for k in ("value", "chi2", "ic", "probability")},
+                              "failed": str(m.get("failed") or "")})
+    for i, d in enumerate(seq(doc.get("differences"), path, "differences")):
+        out["differences"].append({"component": text(d, "component", path, f"differences[{i}]"),
+                                   "sigma": number(d.get("sigma"), path, f"differences[{i}].sigma")})
+    return out
+
+
+def selection_html(run):
+    s = run.get("selection")
+    if s is None:
+        return "<p class='note'>No selection.yaml in the run directory (a run before the calibrated-fit selection).</p>"
+    rows = "".join(
+        f"<tr><td>{html.escape(m['model'])}</td><td>{html.escape(m['parameter']) or '—'}</td>"
+        f"<td>{'—' if m['model'] == 'baseline' else format(m['value'], '.4g')}</td>"
+        f"<td>{m['chi2']:.2f}</td><td>{m['ic']:.2f}</td><td>{100 * m['probability']:.1f}</td>"
+        f"<td>{html.escape(m['failed']) or '—'}</td></tr>" for m in s["models"])
+    diffs = ", ".join(f"{html.escape(d['component'])} ({d['sigma']:+.1f} σ)" for d in s["differences"][:3])
+    return (f"<p><b>{html.escape(s['verdict'])}</b></p>"
+            "<table><tr><th>model</th><th>parameter</th><th>calibrated value</th><th>χ²</th><th>IC</th>"
+            f"<th>probability [%]</th><th>failure</th></tr>{rows}</table>"
+            f"<p class='note'>{s['components']:.0f} residual components; IC = χ² + {s['penalty']:.2f} per "
+            "parameter; probability ∝ exp(−IC/2) over the models compared"
+            + (f"; the best two differ most in {diffs}" if diffs else "") + ".</p>")
+
+
 def ranking_html(run):
     v = attribution_source(run)
     if v is None:
@@ -622,7 +664,7 @@ def ranking_html(run):
         f"<td>{fmt(c['score'])}</td><td>{fmt(c['threshold'])}</td><td>{c['confidence']:.3f}</td>"
         f"<td>{100 * c['fraction_alone']:.1f}</td><td>{100 * c['fraction_joint']:.1f}</td>"
         f"<td>{fmt(c['amplitude'])}</td><td>{'yes' if c['significant'] else 'no'}</td>"
-        f"<td>{'yes' if c['detectable'] else 'no'}</td>"
+        f"<td>{'yes' if c['detectable'] else 'no'}</td><td>{fmt(c['detectable_amplitude'])}</td>"
         f"<td>{html.escape(', '.join(c['ambiguous_with'])) or '—'}</td></tr>" for i, c in enumerate(a["ranking"]))
     unexp = "".join(
         f"<tr><td>{html.escape(u['group'])}</td><td>{u['chi2']:.4g}</td><td>{100 * u['share']:.1f}</td>"
@@ -634,7 +676,10 @@ def ranking_html(run):
            f"dof = {a['dof']:.0f}</p>"
            "<table><tr><th>rank</th><th>effect</th><th>parameter</th><th>score S</th><th>threshold</th>"
            "<th>confidence</th><th>alone [%]</th><th>joint [%]</th><th>amplitude</th><th>significant</th>"
-           f"<th>detectable</th><th>ambiguous with</th></tr>{rows}</table>")
+           f"<th>detectable</th><th>detectable from</th><th>fingerprints alike</th></tr>{rows}</table>"
+           "<p class='note'>Screening: the score test of one linearised step per effect; "
+           "'detectable from' is the smallest parameter value this noise floor lets it find. The "
+           "choice is made by calibrated fit (below).</p>")
     out += "<h3>Unexplained</h3>"
     if unexp:
         out += ("<table><tr><th>group</th><th>χ²</th><th>share [%]</th><th>worst component</th>"
@@ -717,7 +762,8 @@ def write_report(run, run_dir, out_dir):
     body.append(section("Where it fails: resolved residuals",
                         figure_parts(fig_residual_map(run, out_dir, written))
                         + figure_parts(fig_residual_bars(run, out_dir, written))))
-    body.append(section("Which effect is missing: ranking",
+    body.append(section("Which effect is missing: calibrated fit", [selection_html(run)]))
+    body.append(section("Screening: ranking of the fingerprints",
                         figure_parts(fig_ranking(run, out_dir, written)) + [ranking_html(run)]))
     body.append(section("Error history", figure_parts(fig_history(run, out_dir, written))))
     index = os.path.join(out_dir, "index.html")

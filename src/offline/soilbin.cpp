@@ -30,6 +30,7 @@
 #include "soilbin_twin/compare/paper_metrics.h"
 #include "soilbin_twin/compare/pass_signals.h"
 #include "soilbin_twin/compare/diagnosis_loop.h"
+#include "soilbin_twin/twin/evaluation_cache.h"
 #include "soilbin_twin/twin/measured_pass.h"
 #include "soilbin_twin/twin/pass_set.h"
 #include "soilbin_twin/twin/twin_replay.h"
@@ -268,11 +269,36 @@ int diagnoseCommand(const std::string& config_path, const std::string& horizonta
     std::printf("[%4.0f s] %s\n", t, s.c_str());
     std::fflush(stdout);
   };
-  const auto twin = tw::demTwinRunner(set, &h, v ? &*v : nullptr, setup.compare.hp_cone_area_m2,
-                                      setup.compare.vp_cone_area_m2, say);
+  // Every finished DEM evaluation is kept in the run directory under the digest of its inputs:
+  // a rerun (after an interruption) answers from there; other inputs never match.
+  namespace fs = std::filesystem;
+  fs::create_directories(out_dir);
+  std::vector<std::string> bags{horizontal_bag};
+  if (!vertical_bag.empty()) bags.push_back(vertical_bag);
+  const auto inputs = tw::EvaluationInputs::of(set, bags, setup.compare_file);
+  const fs::path manifest = fs::path(out_dir) / "inputs.yaml";
+  if (fs::exists(manifest)) {
+    const auto changed = inputs.changedFrom(tw::EvaluationInputs::load(manifest.string()));
+    if (changed.empty()) {
+      say("resuming in " + out_dir + ": the same inputs as its last run, finished DEM evaluations are reused");
+    } else {
+      std::string what;
+      for (const auto& c : changed) what += "\n    " + c;
+      say("the inputs differ from the last run in " + out_dir + ", so none of its DEM evaluations or calibration "
+          "logs are reused:" + what);
+      for (const auto& e : fs::directory_iterator(out_dir))
+        if (e.path().filename().string().rfind("calibration_log", 0) == 0) fs::remove(e.path());
+    }
+  }
+  inputs.save(manifest.string());
+  int reused = 0;
+  const auto twin = tw::cachedTwinRunner(tw::demTwinRunner(set, &h, v ? &*v : nullptr, setup.compare.hp_cone_area_m2,
+                                                           setup.compare.vp_cone_area_m2, say),
+                                         (fs::path(out_dir) / "evaluations").string(), inputs.digest(), &reused);
   say("diagnosis of " + horizontal_bag + (vertical_bag.empty() ? "" : " and " + vertical_bag) + " with " + config_path);
   const auto r = cmp::runDiagnosisLoop(setup, measured, twin, out_dir, say);
-  say("done: " + std::to_string(r.dem_evaluations) + " DEM evaluations of the pass set");
+  say("done: " + std::to_string(r.dem_evaluations) + " evaluations of the pass set, " + std::to_string(reused) +
+      " of them answered from the run directory");
   std::printf("\nwhere the baseline fails (resolved residual, v0):\n");
   std::vector<cmp::Metric> worst = r.versions.front().metrics;
   std::sort(worst.begin(), worst.end(), [](const cmp::Metric& a, const cmp::Metric& b) { return std::fabs(a.error) > std::fabs(b.error); });
@@ -284,13 +310,24 @@ int diagnoseCommand(const std::string& config_path, const std::string& horizonta
     ++shown;
   }
   for (const auto& f : r.diagnosis.failures) std::printf("failed run (left out): %s\n", f.c_str());
-  std::printf("\neffect ranking:\n");
+  std::printf("\nscreening (score test of each fingerprint, one linearised step):\n");
   for (const auto& c : r.diagnosis.attribution.ranking)
-    std::printf("  %-24s score %8.1f  explains %5.1f %% alone, %5.1f %% jointly  confidence %.3f%s%s\n", c.effect.c_str(),
-                c.score, 100.0 * c.fraction_alone, 100.0 * c.fraction_joint, c.confidence,
-                c.significant ? "  significant" : "", c.ambiguous_with.empty() ? "" : "  (ambiguous)");
-  std::printf("verdict: %s\n\n%s\nrun directory: %s\n", r.diagnosis.attribution.summary.c_str(), r.table.c_str(),
-              out_dir.c_str());
+    std::printf("  %-24s score %8.1f  explains %5.1f %% alone, %5.1f %% jointly  detectable from %s = %.3g%s%s\n",
+                c.effect.c_str(), c.score, 100.0 * c.fraction_alone, 100.0 * c.fraction_joint, c.parameter.c_str(),
+                c.detectable_amplitude, c.significant ? "  significant" : "",
+                c.ambiguous_with.empty() ? "" : "  (fingerprints alike)");
+  std::printf("\nselection by calibrated fit (%d components, %.2f per parameter):\n", r.selection.dof,
+              r.selection.penalty);
+  for (const auto& m : r.selection.models) {
+    if (m.failed) {
+      std::printf("  %-24s calibration failed: %s\n", m.name().c_str(), m.failure.c_str());
+      continue;
+    }
+    std::printf("  %-24s %-28s chi2 %8.2f  IC %8.2f  probability %6.2f %%\n", m.name().c_str(),
+                m.effect.empty() ? "" : (m.parameter + " = " + soilbin_twin::core::formatNumber(m.value)).c_str(), m.chi2,
+                m.ic, 100.0 * m.probability);
+  }
+  std::printf("verdict: %s\n\n%s\nrun directory: %s\n", r.selection.verdict.c_str(), r.table.c_str(), out_dir.c_str());
   return 0;
 }
 

@@ -120,6 +120,22 @@ def comparison_yaml(vid, scale, attribution):
     return out
 
 
+SELECTION_YAML = """format: soilbin_selection
+version: 1
+components: 31
+penalty_per_parameter: 3.434
+effect_beats_baseline: true
+ambiguous: false
+chosen: depth_compaction
+verdict: "calibrated fit (bic, 31 components): depth_compaction (density_gradient_per_m = 0.82) 97.6 %; baseline 2.4 %. depth_compaction is added: odds 40.7 against the baseline."
+models:
+  - {model: depth_compaction, parameter: density_gradient_per_m, value: 0.82, chi2: 25.1, ic: 28.53, probability: 0.976, evaluations: 6, failed: ""}
+  - {model: baseline, parameter: "", value: 0, chi2: 35.94, ic: 35.94, probability: 0.024, evaluations: 0, failed: ""}
+differences:
+  - {component: sweep/steady, sigma: 2.5}
+"""
+
+
 def write_run(root, sweep=True):
     os.makedirs(os.path.join(root, "signals"))
     os.makedirs(os.path.join(root, "comparison"))
@@ -128,7 +144,8 @@ def write_run(root, sweep=True):
              "signals/v0.yaml": signals_yaml("v0", 0.81, -1.2, 0.8, sweep),
              "signals/v1.yaml": signals_yaml("v1", 0.97, -0.1, 0.97, sweep),
              "comparison/v0.yaml": comparison_yaml("v0", 1.0, True),
-             "comparison/v1.yaml": comparison_yaml("v1", 0.15, False)}
+             "comparison/v1.yaml": comparison_yaml("v1", 0.15, False),
+             "selection.yaml": SELECTION_YAML}
     for name, content in files.items():
         with open(os.path.join(root, name), "w") as f:
             f.write(content)
@@ -192,6 +209,13 @@ class ReportOnAGoodRun(unittest.TestCase):
         # the text table on stdout carries the same numbers
         line = [l for l in self.result.stdout.splitlines() if l.startswith("sweep tool draught")][0]
         self.assertEqual(line.split()[-2:], ["95.07", "6.50"])
+
+    def test_the_calibrated_fit_and_its_probabilities_are_shown(self):
+        html = read(os.path.join(self.out, "index.html"))
+        self.assertIn("Which effect is missing: calibrated fit", html)
+        self.assertIn("depth_compaction is added: odds 40.7 against the baseline", html)
+        self.assertIn("<td>97.6</td>", html)
+        self.assertIn("sweep/steady (+2.5 σ)", html)
 
     def test_ranking_and_unexplained_are_shown(self):
         for s in ("partly explained", "depth_compaction", "soil_tool_adhesion", "capillary_cohesion",

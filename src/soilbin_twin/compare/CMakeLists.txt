@@ -8,6 +8,7 @@ add_library(soilbin_compare
   diagnosis.cpp
   diagnosis_loop.cpp
   model_ledger.cpp
+  model_selection.cpp
   paper_metrics.cpp
   pass_signals.cpp
   resolved_residuals.cpp)

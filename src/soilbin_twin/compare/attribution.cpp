@@ -5,6 +5,7 @@
 #include <Eigen/QR>
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <map>
 #include <sstream>
@@ -237,6 +238,7 @@ AttributionResult attributeResidual(const ResidualVector& baseline, const std::v
     c.parameter = f.parameter;
     const double ss = St.col(k).squaredNorm(), sr = St.col(k).dot(rt);
     c.detectable = detectable[static_cast<std::size_t>(k)];
+    c.detectable_amplitude = ss > 0.0 ? t / std::sqrt(ss) : std::numeric_limits<double>::infinity();
     if (ss > 0.0) {
       c.score = sr * sr / ss;
       c.fraction_alone = res.residual_chi2 > 0.0 ? c.score / res.residual_chi2 : 0.0;

@@ -66,6 +66,10 @@ struct CandidateScore {
   bool significant = false;  ///< S_k > threshold and helps
   double threshold = 0.0;    ///< score threshold used: t² (see attributeResidual)
   bool detectable = true;    ///< ‖s̃_k‖² ≥ min_fingerprint_chi2 (else not testable here)
+  /// Smallest parameter value this diagnosis detects: t/‖s̃_k‖, where the score of an effect
+  /// of that amplitude reaches the threshold t² (half the time, with this noise floor)
+  /// [parameter unit]; infinite for a zero fingerprint.
+  double detectable_amplitude = 0.0;
   std::vector<std::string> ambiguous_with;  ///< candidates with |cos| > degenerate_cosine
 };
 

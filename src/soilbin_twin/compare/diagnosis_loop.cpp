@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <mutex>
 #include <sstream>
 #include <stdexcept>
 
@@ -61,7 +63,16 @@ DiagnosisSetup DiagnosisSetup::loadFile(const std::string& path) {
     s.calibrator.initial_step_fraction =
         c.number("initial_step_fraction", s.calibrator.initial_step_fraction, Range::closed(1e-6, 1.0));
   }
-  s.add_only_significant = n.choice("add_threshold", "significant", {"significant", "always"}) == "significant";
+  if (n.has("selection")) {
+    const auto c = n.child("selection");
+    auto& sel = s.selection;
+    sel.top_k = static_cast<int>(c.integer("top_k", sel.top_k, Range::closed(1, 100)));
+    sel.criterion = c.choice("criterion", sel.criterion, {"bic", "aic"});
+    sel.min_odds = c.number("min_odds", sel.min_odds, Range::closed(1.0, 1e12));
+    sel.ambiguity_odds = c.number("ambiguity_odds", sel.ambiguity_odds, Range::closed(1.0, 1e12));
+    sel.add_when_ambiguous = c.boolean("add_when_ambiguous", sel.add_when_ambiguous);
+    sel.parallel = static_cast<int>(c.integer("parallel", sel.parallel, Range::closed(1, 256)));
+  }
   root.finish();
   try {
     s.plan.validate(s.compare.noise.min_replicates);
@@ -84,7 +95,8 @@ std::string errorTable(const std::vector<ModelVersion>& versions) {
   static const char* const kRows[] = {"horizontal_cpr_rel_error", "sweep_force_rel_error",
                                       "vertical_cpr_correlation_error", "trajectory_mean_deviation",
                                       "max_deviation", "average_deviation", "horizontal_cpr_l2",
-                                      "sweep_force_l2", "vertical_cpr_l2"};
+                                      "sweep_force_l2", "vertical_cpr_l2", "trajectory_reverse_deviation",
+                                      "trajectory_end_error"};
   std::ostringstream t;
   char buf[256];
   std::snprintf(buf, sizeof(buf), "%-32s %14s", "error [%]", "measured");
@@ -155,6 +167,33 @@ ModelVersion makeVersion(const std::string& id, const std::string& parent, const
   return v;
 }
 
+/// selection.yaml (format soilbin_selection, version 1): the calibrated fits of the report.
+void saveSelection(const SelectionResult& s, const std::string& path) {
+  YAML::Emitter e;
+  e.SetDoublePrecision(9);
+  e << YAML::BeginMap << YAML::Key << "format" << YAML::Value << "soilbin_selection" << YAML::Key << "version"
+    << YAML::Value << 1 << YAML::Key << "components" << YAML::Value << s.dof << YAML::Key << "penalty_per_parameter"
+    << YAML::Value << s.penalty << YAML::Key << "effect_beats_baseline" << YAML::Value << s.effect_beats_baseline
+    << YAML::Key << "ambiguous" << YAML::Value << s.ambiguous << YAML::Key << "chosen" << YAML::Value << s.chosen
+    << YAML::Key << "verdict" << YAML::Value << YAML::DoubleQuoted << s.verdict << YAML::Key << "models" << YAML::Value
+    << YAML::BeginSeq;
+  for (const auto& m : s.models) {
+    e << YAML::Flow << YAML::BeginMap << YAML::Key << "model" << YAML::Value << m.name() << YAML::Key << "parameter"
+      << YAML::Value << m.parameter << YAML::Key << "value" << YAML::Value << m.value << YAML::Key << "chi2"
+      << YAML::Value << m.chi2 << YAML::Key << "ic" << YAML::Value << m.ic << YAML::Key << "probability" << YAML::Value
+      << m.probability << YAML::Key << "evaluations" << YAML::Value << m.evaluations << YAML::Key << "failed"
+      << YAML::Value << (m.failed ? m.failure : std::string()) << YAML::EndMap;
+  }
+  e << YAML::EndSeq << YAML::Key << "differences" << YAML::Value << YAML::BeginSeq;
+  for (const auto& d : s.differences)
+    e << YAML::Flow << YAML::BeginMap << YAML::Key << "component" << YAML::Value << d.component << YAML::Key << "sigma"
+      << YAML::Value << d.sigma << YAML::EndMap;
+  e << YAML::EndSeq << YAML::EndMap;
+  std::ofstream f(path);
+  f << e.c_str() << "\n";
+  if (!f) throw std::runtime_error("cannot write the model selection to '" + path + "'");
+}
+
 }  // namespace
 
 LoopResult runDiagnosisLoop(const DiagnosisSetup& setup, const PassSignals& measured, const TwinRunner& twin,
@@ -171,12 +210,17 @@ LoopResult runDiagnosisLoop(const DiagnosisSetup& setup, const PassSignals& meas
   auto ledger = ModelLedger::open(ledger_path.string());
   LoopResult out;
   std::map<std::string, PassSignals> memo;
+  std::mutex memo_mutex;
   const TwinRunner memo_twin = [&](const std::vector<EnabledEffect>& effects, unsigned seed) {
     const std::string key = effectsKey(setup.withFixed(effects), seed);
-    auto it = memo.find(key);
-    if (it != memo.end()) return it->second;
-    ++out.dem_evaluations;
+    {
+      std::lock_guard<std::mutex> lock(memo_mutex);
+      auto it = memo.find(key);
+      if (it != memo.end()) return it->second;
+      ++out.dem_evaluations;
+    }
     const auto signals = twin(setup.withFixed(effects), seed);
+    std::lock_guard<std::mutex> lock(memo_mutex);
     return memo.emplace(key, signals).first->second;
   };
   measured.save((dir / "signals" / "measured.yaml").string(), "measured", "the measured pass set");
@@ -193,39 +237,28 @@ LoopResult runDiagnosisLoop(const DiagnosisSetup& setup, const PassSignals& meas
   base.save((dir / "signals" / "v0.yaml").string(), "v0", out.versions.back().description);
   ComparisonRecord{"v0", out.paper.back(), resolved0, out.diagnosis.attribution}.save((dir / "comparison" / "v0.yaml").string());
 
-  // v1: the top-ranked effect, calibrated.
-  const auto& ranking = out.diagnosis.attribution.ranking;
-  if (ranking.empty() || (setup.add_only_significant && !ranking.front().significant)) {
-    say("no effect added: " + out.diagnosis.attribution.summary);
+  // v1: the effect chosen by calibrated fit, if any.
+  out.selection = selectModel(measured, memo_twin, out.diagnosis, setup.plan, cfg, setup.calibrator, setup.selection,
+                              dir.string(), say);
+  saveSelection(out.selection, (dir / "selection.yaml").string());
+  const SelectedModel* chosen = nullptr;
+  for (const auto& m : out.selection.models)
+    if (!m.effect.empty() && m.effect == out.selection.chosen) chosen = &m;
+  if (!chosen) {
+    say("no effect added: " + out.selection.verdict);
   } else {
-    const auto& top = ranking.front();
     const CandidateEffect* cand = nullptr;
     for (const auto& c : setup.plan.candidates)
-      if (c.effect == top.effect && c.parameter == top.parameter) cand = &c;
-    if (!cand) throw std::logic_error("diagnosis ranked an effect that is not in the plan: " + top.effect);
-    say("adding " + cand->effect + " and calibrating " + cand->parameter + " in [" + core::formatNumber(cand->lower) +
-        ", " + core::formatNumber(cand->upper) + "] (" + setup.calibrator.algorithm + ", at most " +
-        std::to_string(setup.calibrator.max_evaluations) + " DEM evaluations)");
-    const int before = out.dem_evaluations;
-    int call = 0;
-    const TwinRunner counted = [&](const std::vector<EnabledEffect>& effects, unsigned seed) {
-      ++call;
-      for (const auto& e : effects)
-        if (e.name == cand->effect && e.params.count(cand->parameter))
-          say("  calibration evaluation " + std::to_string(call) + ": " + cand->parameter + " = " +
-              core::formatNumber(e.params.at(cand->parameter)));
-      return memo_twin(effects, seed);
-    };
-    out.calibration = calibrateEffect(measured, counted, *cand, setup.plan, out.diagnosis.noise, cfg, setup.calibrator,
-                                      (dir / "calibration_log.yaml").string());
-    const auto& cal = *out.calibration;
-    const PassSignals best = memo_twin(cal.effects, setup.plan.baseline_seed);
+      if (c.effect == chosen->effect && c.parameter == chosen->parameter) cand = &c;
+    out.calibration = EffectCalibration{*cand, chosen->calibration, chosen->effects};
+    const PassSignals best = memo_twin(chosen->effects, setup.plan.baseline_seed);
     out.paper.push_back(computePaperMetrics(measured, best, cfg));
     const auto resolved1 = resolveResiduals(measured, best, cfg);
     const std::string desc = "+" + cand->effect + " calibrated: " + cand->parameter + " = " +
-                             core::formatNumber(cal.calibration.best_x[0]);
-    out.versions.push_back(makeVersion("v1", "v0", desc, cal.effects, out.paper.back(), resolved1,
-                                       out.dem_evaluations - before));
+                             core::formatNumber(chosen->value) + " (probability " +
+                             core::formatNumber(std::round(1000.0 * chosen->probability) / 10.0) + " %)";
+    out.versions.push_back(makeVersion("v1", "v0", desc, chosen->effects, out.paper.back(), resolved1,
+                                       chosen->evaluations));
     ledger.append(out.versions.back());
     best.save((dir / "signals" / "v1.yaml").string(), "v1", desc);
     ComparisonRecord{"v1", out.paper.back(), resolved1, std::nullopt}.save((dir / "comparison" / "v1.yaml").string());

@@ -15,6 +15,7 @@
 #include "soilbin_twin/compare/compare_config.h"
 #include "soilbin_twin/compare/diagnosis.h"
 #include "soilbin_twin/compare/model_ledger.h"
+#include "soilbin_twin/compare/model_selection.h"
 #include "soilbin_twin/compare/paper_metrics.h"
 #include "soilbin_twin/compare/pass_signals.h"
 
@@ -38,9 +39,11 @@ struct CatalogEntry {
 ///     - {effect: depth_compaction, parameter: cohesion_gradient_j_per_m4, step: 2.0e+6,
 ///        lower: 0.0, upper: 4.0e+7, fixed: {reference_height_m: 0.11}}
 ///   calibrator: {algorithm: LN_BOBYQA, max_evaluations: 8, xtol_rel: 0.02}
-///   add_threshold: significant       # significant: add the top effect only when its score
-///                                    # test is significant; always: add it anyway
+///   selection: {top_k: 3, criterion: bic, min_odds: 20, ambiguity_odds: 3,
+///               add_when_ambiguous: false, parallel: 1}   # SelectionConfig
 /// ```
+/// The score test screens the catalog; the `top_k` screened candidates are calibrated and
+/// the choice is made by calibrated fit (model_selection.h).
 struct DiagnosisSetup {
   std::string source;
   std::string compare_file, pass_set_file;  ///< absolute after loading
@@ -48,7 +51,7 @@ struct DiagnosisSetup {
   DiagnosisPlan plan;
   std::vector<CatalogEntry> catalog;
   CalibratorConfig calibrator;
-  bool add_only_significant = true;
+  SelectionConfig selection;
 
   /// Throws core::ConfigError naming file, key, value and allowed range.
   static DiagnosisSetup loadFile(const std::string& path);
@@ -60,15 +63,18 @@ struct DiagnosisSetup {
 struct LoopResult {
   std::vector<ModelVersion> versions;   ///< v0 baseline, v1 with the added effect (if any)
   DiagnosisResult diagnosis;
-  std::optional<EffectCalibration> calibration;
+  SelectionResult selection;
+  std::optional<EffectCalibration> calibration;  ///< the added effect's, when one was added
   std::vector<PaperMetrics> paper;      ///< per version
   int dem_evaluations = 0;              ///< twin runs made (memoised repeats not counted)
   std::string table;                    ///< the error table, as printed
 };
 
 /// Runs the loop and writes `run_dir` (created): ledger.yaml, signals/measured.yaml,
-/// signals/<id>.yaml, comparison/<id>.yaml (v0 with the attribution), calibration_log.yaml
-/// (resumable). `twin` is memoised: the same effects and seed are run once.
+/// signals/<id>.yaml, comparison/<id>.yaml (v0 with the attribution), selection.yaml (the
+/// calibrated fits and their probabilities), calibration_log_<effect>.yaml (resumable).
+/// `twin` is memoised: the same effects and seed are run once (thread-safe, so the
+/// selection's calibrations may run side by side).
 LoopResult runDiagnosisLoop(const DiagnosisSetup& setup, const PassSignals& measured, const TwinRunner& twin,
                             const std::string& run_dir, const std::function<void(const std::string&)>& progress = {});
 

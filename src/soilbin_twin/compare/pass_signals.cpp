@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <sstream>
 #include <cmath>
 #include <map>
 #include <stdexcept>
@@ -143,9 +144,9 @@ void emitList(YAML::Emitter& e, const char* key, const std::vector<double>& v) {
 }
 }  // namespace
 
-std::string PassSignals::toYaml(const std::string& label, const std::string& description) const {
+std::string PassSignals::toYaml(const std::string& label, const std::string& description, int digits) const {
   YAML::Emitter e;
-  e.SetDoublePrecision(9);
+  e.SetDoublePrecision(digits);
   e << YAML::BeginMap << YAML::Key << "format" << YAML::Value << "soilbin_pass_signals" << YAML::Key << "version"
     << YAML::Value << 1 << YAML::Key << "label" << YAML::Value << label << YAML::Key << "description" << YAML::Value
     << YAML::DoubleQuoted << description;
@@ -170,6 +171,55 @@ std::string PassSignals::toYaml(const std::string& label, const std::string& des
   for (const auto& r : trajectory_left_out) e << YAML::DoubleQuoted << r;
   e << YAML::EndSeq << YAML::EndMap << YAML::EndMap;
   return std::string(e.c_str()) + "\n";
+}
+
+namespace {
+
+std::vector<double> readList(const YAML::Node& map, const char* key, const std::string& where) {
+  const YAML::Node n = map[key];
+  if (!n || !n.IsSequence()) throw std::runtime_error(where + "." + key + ": expected a list of numbers");
+  std::vector<double> v;
+  for (const auto& x : n) v.push_back(x.as<double>());
+  return v;
+}
+
+}  // namespace
+
+PassSignals PassSignals::fromYaml(const std::string& text, const std::string& source) {
+  PassSignals s;
+  try {
+    const YAML::Node root = YAML::Load(text);
+    if (!root.IsMap() || root["format"].as<std::string>("") != "soilbin_pass_signals" || root["version"].as<int>(0) != 1)
+      throw std::runtime_error("not a soilbin_pass_signals version 1 file");
+    s.hp_x_m = readList(root["hp"], "x_m", "hp");
+    s.hp_cpr_pa = readList(root["hp"], "cpr_pa", "hp");
+    s.sweep_x_m = readList(root["sweep"], "x_m", "sweep");
+    s.sweep_force_n = readList(root["sweep"], "force_n", "sweep");
+    for (const auto& c : root["vp"]) {
+      VpCurve v;
+      v.x_m = c["x_m"].as<double>();
+      v.y_m = c["y_m"].as<double>();
+      v.depth_m = readList(c, "depth_m", "vp");
+      v.cpr_pa = readList(c, "cpr_pa", "vp");
+      s.vp.push_back(std::move(v));
+    }
+    const YAML::Node t = root["trajectory"];
+    s.sensor_cart_x_m = readList(t, "cart_x_m", "trajectory");
+    for (const auto& p : t["position_m"]) s.sensor_position_m.emplace_back(p[0].as<double>(), p[1].as<double>(), p[2].as<double>());
+    for (const auto& r : t["left_out"]) s.trajectory_left_out.push_back(r.as<std::string>());
+  } catch (const std::exception& e) {
+    throw std::runtime_error(source + ": cannot read pass signals: " + e.what());
+  }
+  s.check(source);
+  return s;
+}
+
+PassSignals PassSignals::load(const std::string& path) {
+  std::ifstream f(path);
+  if (!f) throw std::runtime_error(path + ": cannot open pass signals");
+  std::stringstream text;
+  text << f.rdbuf();
+  return fromYaml(text.str(), path);
 }
 
 void PassSignals::save(const std::string& path, const std::string& label, const std::string& description) const {

@@ -66,9 +66,14 @@ struct PassSignals {
   /// vp: [{x_m: 0.5, y_m: 0.0, depth_m: [...], cpr_pa: [...]}, ...]
   /// trajectory: {cart_x_m: [...], position_m: [[x, y, z], ...], left_out: ["reason", ...]}
   /// ```
-  std::string toYaml(const std::string& label, const std::string& description) const;
+  /// `digits`: significant digits of the numbers (17 round-trips a double exactly).
+  std::string toYaml(const std::string& label, const std::string& description, int digits = 9) const;
   /// Writes toYaml() to `path`; throws std::runtime_error naming it when it cannot.
   void save(const std::string& path, const std::string& label, const std::string& description) const;
+  /// Reads what toYaml() wrote (every key required); throws std::runtime_error naming
+  /// `source` and the key when the text is not such a file.
+  static PassSignals fromYaml(const std::string& text, const std::string& source);
+  static PassSignals load(const std::string& path);
 
   /// Set the sensor trajectory from fused positions at ROS times `time_s`, mapping each time
   /// to the HP position by linear interpolation of the record's cart samples.

@@ -35,7 +35,8 @@ TEST(DiagnosisSetup, ShippedDemoConfigLoads) {
   EXPECT_GE(s.catalog.size(), 5u);
   EXPECT_EQ(s.plan.candidates.size(), s.catalog.size());
   EXPECT_GE(static_cast<int>(s.plan.replicate_seeds.size()), s.compare.noise.min_replicates);
-  EXPECT_TRUE(s.add_only_significant);
+  EXPECT_TRUE(s.selection.validate().empty());
+  EXPECT_GE(s.selection.top_k, 1);
   // the fixed parameters go with their effect only
   const auto e = s.withFixed({{"depth_compaction", {{"cohesion_gradient_j_per_m4", 1e6}}}, {"soil_tool_adhesion", {}}});
   EXPECT_DOUBLE_EQ(e[0].params.at("reference_height_m"), 0.11);
@@ -63,7 +64,11 @@ TEST(DiagnosisSetup, BadValuesNameTheKey) {
                 .find("GN_DIRECT"),
             std::string::npos);
   EXPECT_NE(messageOf(writeSetup("d6.yaml", ok_seeds + "  catalog: []\n")).find("no candidate effects"), std::string::npos);
-  for (int k = 1; k <= 6; ++k) fs::remove(fs::temp_directory_path() / ("d" + std::to_string(k) + ".yaml"));
+  EXPECT_NE(messageOf(writeSetup("d7.yaml", ok_seeds + entry + "step: 1.0, lower: 0.0, upper: 10.0}\n" +
+                                                "  selection: {criterion: hqc}\n"))
+                .find("selection.criterion"),
+            std::string::npos);
+  for (int k = 1; k <= 7; ++k) fs::remove(fs::temp_directory_path() / ("d" + std::to_string(k) + ".yaml"));
 }
 
 TEST(ErrorTable, OneColumnPerVersionAndTheMeasuredValue) {
@@ -101,6 +106,15 @@ TEST(PassSignalsFile, HoldsEveryCurveForTheReport) {
   EXPECT_DOUBLE_EQ(y["vp"][0]["depth_m"][1].as<double>(), 0.02);
   EXPECT_DOUBLE_EQ(y["trajectory"]["position_m"][1][1].as<double>(), 0.001);
   EXPECT_THROW(s.save("/nonexistent_dir/x.yaml", "v0", ""), std::runtime_error);
+  // what the run directory's evaluation cache reads back: the same signals, to the bit
+  s.trajectory_left_out = {"no final rest"};
+  const PassSignals back = PassSignals::fromYaml(s.toYaml("v0", "baseline", 17), "test");
+  EXPECT_EQ(back.hp_cpr_pa, s.hp_cpr_pa);
+  EXPECT_EQ(back.sweep_force_n, s.sweep_force_n);
+  EXPECT_EQ(back.vp[0].cpr_pa, s.vp[0].cpr_pa);
+  EXPECT_EQ(back.sensor_position_m[1], s.sensor_position_m[1]);
+  EXPECT_EQ(back.trajectory_left_out, s.trajectory_left_out);
+  EXPECT_THROW(PassSignals::fromYaml("format: soilbin_truth_run\n", "other.yaml"), std::runtime_error);
 }
 
 }  // namespace

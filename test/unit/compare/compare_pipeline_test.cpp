@@ -17,6 +17,7 @@
 #include "soilbin_twin/compare/comparison_record.h"
 #include "soilbin_twin/compare/diagnosis.h"
 #include "soilbin_twin/compare/model_ledger.h"
+#include "soilbin_twin/compare/model_selection.h"
 #include "soilbin_twin/compare/paper_metrics.h"
 #include "soilbin_twin/compare/resolved_residuals.h"
 #include "soilbin_twin/core/analytic_truth.h"
@@ -170,4 +171,78 @@ TEST(ComparePipeline, ComparisonRecordIsReadableYaml) {
   EXPECT_EQ(y["attribution"]["ranking"][0]["effect"].as<std::string>(), "depth_compaction");
   EXPECT_TRUE(y["attribution"]["ranking"][0]["significant"].as<bool>());
   EXPECT_NEAR(y["phases_m"]["push_end"].as<double>(), rec.resolved.phases.push_end_m, 1e-9);
+}
+
+// ------------------------------------------------------------------ selection by calibrated fit
+
+namespace {
+
+CalibratorConfig selectionCalibrator() {
+  CalibratorConfig cc;
+  cc.max_evaluations = 20;
+  cc.xtol_rel = 1e-3;
+  return cc;
+}
+
+/// The toy twin with an extra catalog name, `capillary_twin`, that acts exactly like
+/// capillary_cohesion: two candidates the data cannot tell apart.
+PassSignals runToyWithTwinEffect(const std::vector<EnabledEffect>& effects, unsigned seed) {
+  std::vector<EnabledEffect> e = effects;
+  for (auto& x : e)
+    if (x.name == "capillary_twin") x.name = "capillary_cohesion";
+  return runToy(e, seed);
+}
+
+}  // namespace
+
+TEST(ModelSelection, TheHiddenEffectWinsByCalibratedFitWithAProbabilityThatMeansIt) {
+  const auto measured = toyTwin({{"soil_tool_adhesion", 0.6}}, 98);
+  const auto d = diagnose(measured, runToy, plan(), kCfg);
+  SelectionConfig sel;
+  const auto r = selectModel(measured, runToy, d, plan(), kCfg, selectionCalibrator(), sel);
+  ASSERT_GE(r.models.size(), 2u);
+  EXPECT_EQ(r.chosen, "soil_tool_adhesion") << r.verdict;
+  EXPECT_EQ(r.models.front().effect, "soil_tool_adhesion");
+  EXPECT_GT(r.models.front().probability, 0.9) << r.verdict;
+  EXPECT_NEAR(r.models.front().value, 0.6, 0.06);
+  EXPECT_TRUE(r.effect_beats_baseline);
+  EXPECT_FALSE(r.ambiguous);
+  double sum = 0.0;
+  for (const auto& m : r.models) sum += m.probability;
+  EXPECT_NEAR(sum, 1.0, 1e-12);
+  EXPECT_NEAR(r.penalty, std::log(static_cast<double>(r.dof)), 1e-12);
+  for (const auto& m : r.models) EXPECT_NEAR(m.ic, m.chi2 + m.parameters * r.penalty, 1e-9);
+}
+
+TEST(ModelSelection, TheBaselineWinsOnAControlAndNothingIsAdded) {
+  const auto measured = toyTwin({}, 77);
+  const auto d = diagnose(measured, runToy, plan(), kCfg);
+  SelectionConfig sel;
+  sel.top_k = 4;
+  const auto r = selectModel(measured, runToy, d, plan(), kCfg, selectionCalibrator(), sel);
+  EXPECT_EQ(r.chosen, "") << r.verdict;
+  EXPECT_FALSE(r.effect_beats_baseline) << r.verdict;
+}
+
+TEST(ModelSelection, TwoCandidatesTheDataCannotTellApartAreNamedAndNotAdded) {
+  auto p = plan();
+  p.candidates.push_back({"capillary_twin", "phi", 0.5, 0.0, 5.0});
+  const auto measured = toyTwin({{"capillary_cohesion", 0.5}}, 97);
+  const auto d = diagnose(measured, runToyWithTwinEffect, p, kCfg);
+  SelectionConfig sel;
+  const auto r = selectModel(measured, runToyWithTwinEffect, d, p, kCfg, selectionCalibrator(), sel);
+  EXPECT_TRUE(r.ambiguous) << r.verdict;
+  EXPECT_EQ(r.chosen, "") << "an ambiguous pair is added only when asked";
+  EXPECT_NE(r.verdict.find("capillary_cohesion"), std::string::npos) << r.verdict;
+  EXPECT_NE(r.verdict.find("capillary_twin"), std::string::npos) << r.verdict;
+  EXPECT_NE(r.verdict.find("Ambiguous"), std::string::npos) << r.verdict;
+  sel.add_when_ambiguous = true;
+  sel.parallel = 2;  // the same result with the calibrations side by side
+  const auto asked = selectModel(measured, runToyWithTwinEffect, d, p, kCfg, selectionCalibrator(), sel);
+  EXPECT_TRUE(asked.chosen == "capillary_cohesion" || asked.chosen == "capillary_twin") << asked.verdict;
+  ASSERT_EQ(asked.models.size(), r.models.size());
+  for (std::size_t i = 0; i < r.models.size(); ++i) {
+    EXPECT_EQ(asked.models[i].effect, r.models[i].effect);
+    EXPECT_DOUBLE_EQ(asked.models[i].chi2, r.models[i].chi2);
+  }
 }

@@ -77,9 +77,14 @@ compare::LoopResult loop(const compare::PassSignals& measured, const std::string
   auto r = compare::runDiagnosisLoop(t.setup, measured, t.runner(), dir,
                                      [](const std::string& s) { std::printf("    %s\n", s.c_str()); });
   for (const auto& c : r.diagnosis.attribution.ranking)
-    std::printf("    rank %-24s score %8.1f (threshold %.1f) alone %5.1f %% joint %5.1f %% amplitude %.3g%s%s\n",
+    std::printf("    rank %-24s score %8.1f (threshold %.1f) alone %5.1f %% joint %5.1f %% amplitude %.3g "
+                "(detectable from %.3g)%s%s\n",
                 c.effect.c_str(), c.score, c.threshold, 100 * c.fraction_alone, 100 * c.fraction_joint, c.amplitude,
-                c.significant ? " significant" : "", c.detectable ? "" : " (not detectable)");
+                c.detectable_amplitude, c.significant ? " significant" : "", c.detectable ? "" : " (not detectable)");
+  for (const auto& m : r.selection.models)
+    std::printf("    fit  %-24s %s = %.4g  chi2 %.2f  IC %.2f  probability %.4f%s\n", m.name().c_str(),
+                m.parameter.c_str(), m.value, m.chi2, m.ic, m.probability, m.failed ? "  FAILED" : "");
+  std::printf("    %s\n", r.selection.verdict.c_str());
   std::printf("%s\n", r.table.c_str());
   std::fflush(stdout);
   EXPECT_TRUE(fs::exists(dir + "/ledger.yaml"));
@@ -88,20 +93,37 @@ compare::LoopResult loop(const compare::PassSignals& measured, const std::string
   return r;
 }
 
-const compare::CandidateScore& ranked(const compare::LoopResult& r, const std::string& effect) {
-  for (const auto& c : r.diagnosis.attribution.ranking)
-    if (c.effect == effect) return c;
-  throw std::runtime_error(effect + " is not in the ranking");
+
+/// What a selection by calibrated fit must say (issue #15 items 1 and 2): probabilities that
+/// sum to one over the baseline and the calibrated candidates; an ambiguous pair named, with
+/// the components where it differs, and not added unless asked.
+void expectCoherentSelection(const compare::SelectionResult& s) {
+  double sum = 0.0;
+  bool has_baseline = false;
+  for (const auto& m : s.models) {
+    sum += m.probability;
+    has_baseline |= m.effect.empty();
+  }
+  EXPECT_TRUE(has_baseline) << "the baseline is a candidate too";
+  EXPECT_NEAR(sum, 1.0, 1e-9);
+  if (s.ambiguous) {
+    EXPECT_TRUE(s.chosen.empty()) << s.verdict;
+    EXPECT_NE(s.verdict.find(s.models[0].effect), std::string::npos) << s.verdict;
+    EXPECT_NE(s.verdict.find(s.models[1].effect), std::string::npos) << s.verdict;
+    EXPECT_FALSE(s.differences.empty());
+  }
 }
 
-/// The issue's criteria for data with a hidden effect `effect`.`parameter` = `truth`: ranked
-/// first and significant, added, its parameter recovered within kParameterTolerance, the
-/// average deviation at least halved.
+/// The issue's criteria for data with a hidden effect `effect`.`parameter` = `truth`: chosen
+/// by calibrated fit, with the highest probability and odds against the baseline of at least
+/// min_odds, added, its parameter recovered within kParameterTolerance, the average deviation
+/// at least halved.
 void expectFoundAddedRecovered(const compare::LoopResult& r, const std::string& effect, double truth) {
-  ASSERT_FALSE(r.diagnosis.attribution.ranking.empty());
-  const auto& top = r.diagnosis.attribution.ranking.front();
-  EXPECT_EQ(top.effect, effect) << r.diagnosis.attribution.summary;
-  EXPECT_TRUE(top.significant) << r.diagnosis.attribution.summary;
+  expectCoherentSelection(r.selection);
+  ASSERT_FALSE(r.selection.models.empty());
+  EXPECT_EQ(r.selection.models.front().effect, effect) << r.selection.verdict;
+  EXPECT_EQ(r.selection.chosen, effect) << r.selection.verdict;
+  EXPECT_TRUE(r.selection.effect_beats_baseline) << r.selection.verdict;
   ASSERT_EQ(r.versions.size(), 2u) << "no effect was added";
   ASSERT_TRUE(r.calibration.has_value());
   EXPECT_EQ(r.calibration->candidate.effect, effect);
@@ -128,9 +150,11 @@ TEST(TwinDiagnosisEndToEnd, OneFileEffectIsInTheCatalogFoundAddedAndCalibrated) 
   const auto r = loop(t.run({{"particle_interlocking", {{"friction_increase", truth}}}}, 2002), "interlocking");
   expectFoundAddedRecovered(r, "particle_interlocking", truth);
   // soil_tool_friction, the sibling effect (friction at the tool instead of between
-  // particles), raises the same tool forces: it must rank below
-  EXPECT_GT(ranked(r, "particle_interlocking").score, ranked(r, "soil_tool_friction").score)
-      << r.diagnosis.attribution.summary;
+  // particles), raises the same tool forces: after calibration it must fit worse
+  for (const auto& m : r.selection.models)
+    if (m.effect == "soil_tool_friction") {
+      EXPECT_LT(m.probability, r.selection.models.front().probability) << r.selection.verdict;
+    }
 }
 
 TEST(TwinDiagnosisEndToEnd, BaselineDataReportNoMissingEffect) {
@@ -139,6 +163,9 @@ TEST(TwinDiagnosisEndToEnd, BaselineDataReportNoMissingEffect) {
   EXPECT_EQ(r.diagnosis.attribution.verdict, compare::Verdict::kNoMissingEffect) << r.diagnosis.attribution.summary;
   EXPECT_FALSE(r.diagnosis.attribution.residual_above_noise) << r.diagnosis.attribution.summary;
   for (const auto& c : r.diagnosis.attribution.ranking) EXPECT_FALSE(c.significant) << c.effect << " reported";
+  expectCoherentSelection(r.selection);
+  EXPECT_FALSE(r.selection.effect_beats_baseline) << r.selection.verdict;
+  EXPECT_TRUE(r.selection.chosen.empty()) << r.selection.verdict;
   EXPECT_EQ(r.versions.size(), 1u) << "an effect was added to a model that lacks none";
 }
 

@@ -1,0 +1,215 @@
+// SPDX-License-Identifier: MIT
+#include "soilbin_twin/compare/model_selection.h"
+
+#include <Eigen/Cholesky>
+
+#include <algorithm>
+#include <cmath>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include "soilbin_twin/compare/resolved_residuals.h"
+#include "soilbin_twin/core/yaml_config.h"
+
+namespace soilbin_twin::compare {
+
+std::vector<std::string> SelectionConfig::validate() const {
+  std::vector<std::string> e;
+  if (top_k < 1) e.push_back("selection.top_k = " + std::to_string(top_k) + " must be >= 1");
+  if (criterion != "bic" && criterion != "aic") e.push_back("selection.criterion = '" + criterion + "' is not bic or aic");
+  if (!(min_odds >= 1.0) || !std::isfinite(min_odds))
+    e.push_back("selection.min_odds = " + core::formatNumber(min_odds) + " must be a finite number >= 1");
+  if (!(ambiguity_odds >= 1.0) || !std::isfinite(ambiguity_odds))
+    e.push_back("selection.ambiguity_odds = " + core::formatNumber(ambiguity_odds) + " must be a finite number >= 1");
+  if (parallel < 1) e.push_back("selection.parallel = " + std::to_string(parallel) + " must be >= 1");
+  return e;
+}
+
+namespace {
+
+/// rᵀΣ⁻¹r of d over the components in `use`.
+double chi2On(const ResidualVector& d, const NoiseFloor& noise, const std::vector<Eigen::Index>& use) {
+  const auto m = static_cast<Eigen::Index>(use.size());
+  Eigen::VectorXd r(m);
+  Eigen::MatrixXd C(m, m);
+  for (Eigen::Index a = 0; a < m; ++a) {
+    r[a] = d.value[use[static_cast<std::size_t>(a)]];
+    for (Eigen::Index b = 0; b < m; ++b)
+      C(a, b) = noise.covariance(use[static_cast<std::size_t>(a)], use[static_cast<std::size_t>(b)]);
+  }
+  const Eigen::LLT<Eigen::MatrixXd> llt(C);
+  if (llt.info() != Eigen::Success) throw std::invalid_argument("model selection: covariance not positive definite");
+  return llt.matrixL().solve(r).squaredNorm();
+}
+
+std::string percent(double p) {
+  char b[32];
+  std::snprintf(b, sizeof(b), "%.1f %%", 100.0 * p);
+  return b;
+}
+
+std::string oddsText(double o) {
+  char b[32];
+  if (!std::isfinite(o) || o > 1e6) return "> 1e6";
+  std::snprintf(b, sizeof(b), "%.3g", o);
+  return b;
+}
+
+}  // namespace
+
+SelectionResult selectModel(const PassSignals& measured, const TwinRunner& twin, const DiagnosisResult& diagnosis,
+                            const DiagnosisPlan& plan, const CompareConfig& config, const CalibratorConfig& calibrator,
+                            const SelectionConfig& selection, const std::string& log_dir,
+                            const std::function<void(const std::string&)>& progress) {
+  std::mutex say_mutex;
+  auto say = [&](const std::string& s) {
+    std::lock_guard<std::mutex> lock(say_mutex);
+    if (progress) progress(s);
+  };
+  const auto problems = selection.validate();
+  if (!problems.empty()) throw std::invalid_argument("model selection: " + problems.front());
+  SelectionResult out;
+  SelectedModel base;
+  base.residual = diagnosis.baseline;
+  base.effects = plan.enabled;
+  out.models.push_back(base);
+
+  // The screened candidates: the best scores among those that move the twin the right way.
+  std::vector<const CandidateEffect*> screened;
+  for (const auto& c : diagnosis.attribution.ranking) {
+    if (!c.helps || !c.detectable || static_cast<int>(screened.size()) >= selection.top_k) continue;
+    for (const auto& p : plan.candidates)
+      if (p.effect == c.effect && p.parameter == c.parameter) screened.push_back(&p);
+  }
+  std::vector<SelectedModel> calibrated(screened.size());
+  std::size_t next = 0;
+  std::mutex next_mutex;
+  const auto worker = [&] {
+    for (;;) {
+      std::size_t k;
+      {
+        std::lock_guard<std::mutex> lock(next_mutex);
+        if (next >= screened.size()) return;
+        k = next++;
+      }
+      const CandidateEffect& c = *screened[k];
+      SelectedModel& m = calibrated[k];
+      m.effect = c.effect;
+      m.parameter = c.parameter;
+      m.parameters = 1;
+      say("calibrating " + c.effect + " " + c.parameter + " in [" + core::formatNumber(c.lower) + ", " +
+          core::formatNumber(c.upper) + "] (" + calibrator.algorithm + ", at most " +
+          std::to_string(calibrator.max_evaluations) + " DEM evaluations)");
+      try {
+        const auto cal = calibrateEffect(measured, twin, c, plan, diagnosis.noise, config, calibrator,
+                                         log_dir.empty() ? "" : log_dir + "/calibration_log_" + c.effect + ".yaml");
+        m.calibration = cal.calibration;
+        m.value = cal.calibration.best_x[0];
+        m.effects = cal.effects;
+        m.evaluations = cal.calibration.objective_calls;
+        m.residual = resolveResiduals(measured, twin(cal.effects, plan.baseline_seed), config).residual;
+        say("  " + c.effect + ": " + c.parameter + " = " + core::formatNumber(m.value) + ", whitened chi2 " +
+            core::formatNumber(cal.calibration.best_value));
+      } catch (const std::exception& e) {
+        m.failed = true;
+        m.failure = e.what();
+        say("  " + c.effect + ": calibration failed, left out: " + m.failure);
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  const int threads = std::min<int>(selection.parallel, static_cast<int>(screened.size()));
+  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+  for (auto& m : calibrated) out.models.push_back(std::move(m));
+
+  // Compare on the components valid in every model that did not fail.
+  std::vector<Eigen::Index> use;
+  for (std::size_t i = 0; i < diagnosis.baseline.size(); ++i) {
+    bool ok = true;
+    for (const auto& m : out.models) ok = ok && (m.failed || m.residual.valid[i]);
+    if (ok) use.push_back(static_cast<Eigen::Index>(i));
+  }
+  if (use.empty()) throw std::runtime_error("model selection: no residual component is valid in every model");
+  out.dof = static_cast<int>(use.size());
+  out.penalty = selection.criterion == "bic" ? std::log(static_cast<double>(use.size())) : 2.0;
+  double best_ic = std::numeric_limits<double>::infinity();
+  for (auto& m : out.models) {
+    if (m.failed) continue;
+    m.chi2 = chi2On(m.residual, diagnosis.noise, use);
+    m.ic = m.chi2 + m.parameters * out.penalty;
+    best_ic = std::min(best_ic, m.ic);
+  }
+  double total = 0.0;
+  for (auto& m : out.models)
+    if (!m.failed) total += std::exp(-0.5 * (m.ic - best_ic));
+  for (auto& m : out.models) m.probability = m.failed ? 0.0 : std::exp(-0.5 * (m.ic - best_ic)) / total;
+  std::stable_sort(out.models.begin(), out.models.end(), [](const SelectedModel& a, const SelectedModel& b) {
+    if (a.failed != b.failed) return !a.failed;
+    return a.probability > b.probability;
+  });
+
+  const SelectedModel& best = out.models.front();
+  const SelectedModel* baseline = nullptr;
+  for (const auto& m : out.models)
+    if (m.effect.empty()) baseline = &m;
+  const double odds_vs_base = baseline->probability > 0.0 ? best.probability / baseline->probability
+                                                          : std::numeric_limits<double>::infinity();
+  out.effect_beats_baseline = !best.effect.empty() && odds_vs_base >= selection.min_odds;
+  const SelectedModel* second = out.models.size() > 1 && !out.models[1].failed ? &out.models[1] : nullptr;
+  const double odds_vs_second = second && second->probability > 0.0 ? best.probability / second->probability
+                                                                    : std::numeric_limits<double>::infinity();
+  out.ambiguous = second && !second->effect.empty() && !best.effect.empty() && odds_vs_second < selection.ambiguity_odds;
+  if (second) {
+    for (Eigen::Index i : use) {
+      const double d = (best.residual.value[i] - second->residual.value[i]) / diagnosis.noise.sigma[i];
+      out.differences.push_back({diagnosis.baseline.names[static_cast<std::size_t>(i)], d});
+    }
+    std::sort(out.differences.begin(), out.differences.end(),
+              [](const ModelDifference& a, const ModelDifference& b) { return std::abs(a.sigma) > std::abs(b.sigma); });
+    if (out.differences.size() > 5) out.differences.resize(5);
+  }
+  if (out.effect_beats_baseline && (!out.ambiguous || selection.add_when_ambiguous)) out.chosen = best.effect;
+
+  std::ostringstream v;
+  v << "calibrated fit (" << selection.criterion << ", " << out.dof << " components): ";
+  for (std::size_t i = 0; i < out.models.size(); ++i) {
+    const auto& m = out.models[i];
+    v << (i ? "; " : "") << m.name();
+    if (m.failed) {
+      v << " failed";
+      continue;
+    }
+    if (!m.effect.empty()) v << " (" << m.parameter << " = " << core::formatNumber(m.value) << ")";
+    v << " " << percent(m.probability);
+  }
+  v << ". ";
+  if (best.effect.empty()) {
+    v << "No candidate beats the baseline: no missing effect the catalog can supply.";
+  } else if (!out.effect_beats_baseline) {
+    v << best.effect << " is best but its odds against the baseline, " << oddsText(odds_vs_base) << ", are below "
+      << oddsText(selection.min_odds) << ": nothing added.";
+  } else if (out.ambiguous) {
+    v << "Ambiguous: " << best.effect << " and " << second->effect << " fit alike (odds " << oddsText(odds_vs_second)
+      << " < " << oddsText(selection.ambiguity_odds) << "); they differ most in ";
+    for (std::size_t i = 0; i < out.differences.size() && i < 3; ++i) {
+      char b[96];
+      std::snprintf(b, sizeof(b), "%s%s (%+.1f sigma)", i ? ", " : "", out.differences[i].component.c_str(),
+                    out.differences[i].sigma);
+      v << b;
+    }
+    v << (selection.add_when_ambiguous ? ". Added " + best.effect + " as asked (add_when_ambiguous)."
+                                       : ". Nothing added (set selection.add_when_ambiguous to add the best).");
+  } else {
+    v << best.effect << " is added: odds " << oddsText(odds_vs_base) << " against the baseline"
+      << (second && !second->effect.empty() ? ", " + oddsText(odds_vs_second) + " against " + second->effect : "")
+      << ".";
+  }
+  out.verdict = v.str();
+  say(out.verdict);
+  return out;
+}
+
+}  // namespace soilbin_twin::compare

@@ -1,0 +1,161 @@
+// SPDX-License-Identifier: MIT
+#include "soilbin_twin/twin/evaluation_cache.h"
+
+#include <link.h>
+#include <yaml-cpp/yaml.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <sstream>
+#include <stdexcept>
+
+#include "soilbin_twin/core/digest.h"
+
+namespace soilbin_twin::twin {
+namespace fs = std::filesystem;
+
+namespace {
+
+/// The materials file a scene reads (dem.materials_file, relative to the scene), or "".
+std::string materialsFileOf(const std::string& scene) {
+  const YAML::Node root = YAML::LoadFile(scene);
+  const YAML::Node f = root["dem"]["materials_file"];
+  if (!f) return "";
+  const fs::path p(f.as<std::string>());
+  return (p.is_absolute() ? p : fs::path(scene).parent_path() / p).lexically_normal().string();
+}
+
+int collectLibrary(struct dl_phdr_info* info, size_t, void* data) {
+  const std::string name = info->dlpi_name ? info->dlpi_name : "";
+  if (name.find("libsoilbin_") != std::string::npos) static_cast<std::vector<std::string>*>(data)->push_back(name);
+  return 0;
+}
+
+}  // namespace
+
+std::string engineDigest() {
+  std::vector<std::string> files{"/proc/self/exe"};
+  dl_iterate_phdr(collectLibrary, &files);
+  uint64_t h = 1469598103934665603ull;
+  for (const auto& f : files) h = core::fnv1a64(core::fileDigest(f), h);
+  return core::hex16(h);
+}
+
+EvaluationInputs EvaluationInputs::of(const PassSetConfig& set, const std::vector<std::string>& bags,
+                                      const std::string& compare_file) {
+  EvaluationInputs in;
+  const auto add = [&](const std::string& what, const std::string& file) {
+    in.parts.emplace_back(what + " " + file, core::fileDigest(file));
+  };
+  for (const auto& b : bags) add("bag", b);
+  add("pass set", set.source);
+  for (const auto* t : {&set.hp, &set.sweep, &set.vp}) {
+    if (!*t) continue;
+    const TwinConfig& c = **t;
+    add(c.tool + " scenario", c.source);
+    add(c.tool + " scene", c.scene_file);
+    const std::string materials = materialsFileOf(c.scene_file);
+    if (!materials.empty()) add(c.tool + " materials", materials);
+    for (const auto& m : c.toolMeshFiles()) add(c.tool + " mesh", m);
+  }
+  add("comparison config", compare_file);
+  in.parts.emplace_back("engine (this program and its soilbin libraries)", engineDigest());
+  return in;
+}
+
+std::string EvaluationInputs::digest() const {
+  uint64_t h = 1469598103934665603ull;
+  for (const auto& [what, d] : parts) h = core::fnv1a64(what + "=" + d + "\n", h);
+  return core::hex16(h);
+}
+
+std::vector<std::string> EvaluationInputs::changedFrom(const EvaluationInputs& before) const {
+  std::vector<std::string> out;
+  const auto find = [](const EvaluationInputs& in, const std::string& what) -> const std::string* {
+    for (const auto& [w, d] : in.parts)
+      if (w == what) return &d;
+    return nullptr;
+  };
+  for (const auto& [what, d] : parts) {
+    const std::string* old = find(before, what);
+    if (!old) out.push_back(what + " (new)");
+    else if (*old != d) out.push_back(what + " (changed)");
+  }
+  for (const auto& [what, d] : before.parts)
+    if (!find(*this, what)) out.push_back(what + " (no longer used)");
+  return out;
+}
+
+void EvaluationInputs::save(const std::string& path) const {
+  YAML::Emitter e;
+  e << YAML::BeginMap << YAML::Key << "format" << YAML::Value << "soilbin_evaluation_inputs" << YAML::Key << "version"
+    << YAML::Value << 1 << YAML::Key << "digest" << YAML::Value << digest() << YAML::Key << "parts" << YAML::Value
+    << YAML::BeginSeq;
+  for (const auto& [what, d] : parts)
+    e << YAML::Flow << YAML::BeginMap << YAML::Key << "what" << YAML::Value << what << YAML::Key << "digest"
+      << YAML::Value << d << YAML::EndMap;
+  e << YAML::EndSeq << YAML::EndMap;
+  std::ofstream f(path);
+  f << e.c_str() << "\n";
+  if (!f) throw std::runtime_error(path + ": cannot write the evaluation inputs");
+}
+
+EvaluationInputs EvaluationInputs::load(const std::string& path) {
+  EvaluationInputs in;
+  try {
+    const YAML::Node root = YAML::LoadFile(path);
+    if (root["format"].as<std::string>("") != "soilbin_evaluation_inputs" || root["version"].as<int>(0) != 1)
+      throw std::runtime_error("not a soilbin_evaluation_inputs version 1 file");
+    for (const auto& p : root["parts"]) in.parts.emplace_back(p["what"].as<std::string>(), p["digest"].as<std::string>());
+  } catch (const std::exception& e) {
+    throw std::runtime_error(path + ": " + e.what());
+  }
+  return in;
+}
+
+compare::TwinRunner cachedTwinRunner(compare::TwinRunner twin, const std::string& dir, const std::string& inputs_digest,
+                                     int* hits) {
+  fs::create_directories(dir);
+  auto mutex = std::make_shared<std::mutex>();
+  return [twin = std::move(twin), dir, inputs_digest, hits, mutex](const std::vector<compare::EnabledEffect>& effects,
+                                                                   unsigned seed) {
+    std::ostringstream key;
+    key << "inputs " << inputs_digest << " | seed " << seed;
+    char buf[64];
+    for (const auto& e : effects) {
+      key << " | " << e.name;
+      for (const auto& [p, v] : e.params) {
+        std::snprintf(buf, sizeof(buf), "%.17g", v);
+        key << " " << p << "=" << buf;
+      }
+    }
+    const fs::path file = fs::path(dir) / (core::hex16(core::fnv1a64(key.str())) + ".yaml");
+    {
+      std::lock_guard<std::mutex> lock(*mutex);
+      if (fs::exists(file)) {
+        const YAML::Node entry = YAML::LoadFile(file.string());
+        if (entry["key"].as<std::string>("") == key.str()) {
+          if (hits) ++*hits;
+          return compare::PassSignals::fromYaml(YAML::Dump(entry["signals"]), file.string());
+        }
+      }
+    }
+    const compare::PassSignals signals = twin(effects, seed);
+    YAML::Emitter e;
+    e << YAML::BeginMap << YAML::Key << "key" << YAML::Value << YAML::DoubleQuoted << key.str() << YAML::Key
+      << "signals" << YAML::Value << YAML::Load(signals.toYaml("evaluation", key.str(), 17)) << YAML::EndMap;
+    std::lock_guard<std::mutex> lock(*mutex);
+    const fs::path tmp = file.string() + ".part";
+    {
+      std::ofstream f(tmp);
+      f << e.c_str() << "\n";
+      if (!f) throw std::runtime_error(tmp.string() + ": cannot store the evaluation");
+    }
+    fs::rename(tmp, file);
+    return signals;
+  };
+}
+
+}  // namespace soilbin_twin::twin
