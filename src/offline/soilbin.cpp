@@ -253,8 +253,69 @@ int twinSetCommand(const std::string& bag, const std::string& vertical_bag, cons
   return 0;
 }
 
+/// `soilbin diagnose --plan`: what the diagnosis will run, and the detectable amplitudes when
+/// `out_dir` already holds the evaluations they need (from an earlier run on the same
+/// inputs); no DEM step.
+int printPlan(const soilbin_twin::compare::DiagnosisSetup& setup, const soilbin_twin::compare::PassSignals& measured,
+              const soilbin_twin::twin::EvaluationInputs& inputs, const std::string& out_dir) {
+  namespace cmp = soilbin_twin::compare;
+  namespace tw = soilbin_twin::twin;
+  const auto& plan = setup.plan;
+  const int screened = static_cast<int>(plan.candidates.size());
+  std::printf("diagnosis plan (%s)\n  DEM evaluations of the pass set: 1 baseline (seed %u) + %zu replicate beds + %d "
+              "fingerprints = %zu, then at most %d x %d calibration evaluations (top %d candidates)\n",
+              setup.source.c_str(), plan.baseline_seed, plan.replicate_seeds.size(), screened,
+              1 + plan.replicate_seeds.size() + plan.candidates.size(), std::min(setup.selection.top_k, screened),
+              setup.calibrator.max_evaluations, setup.selection.top_k);
+  std::printf("  selection: %s penalty, an effect is added at odds >= %g against the baseline, a pair within odds %g "
+              "is ambiguous%s\n",
+              setup.selection.criterion.c_str(), setup.selection.min_odds, setup.selection.ambiguity_odds,
+              setup.selection.add_when_ambiguous ? " (the best of it added anyway)" : " (nothing added)");
+  if (!measured.trajectory_left_out.empty()) std::printf("  the measured trajectory is left out (see above)\n");
+  // Detectable amplitudes need the noise floor and the fingerprints: from the run directory only.
+  struct NotRun : std::runtime_error {
+    using std::runtime_error::runtime_error;
+  };
+  int reused = 0, missing = 0;
+  const cmp::TwinRunner none = [&](const std::vector<cmp::EnabledEffect>&, unsigned) -> cmp::PassSignals {
+    ++missing;
+    throw NotRun("not in the run directory");
+  };
+  const auto cached = tw::cachedTwinRunner(none, (std::filesystem::path(out_dir) / "evaluations").string(),
+                                           inputs.digest(), &reused);
+  const cmp::TwinRunner fixed = [&](const std::vector<cmp::EnabledEffect>& e, unsigned seed) {
+    return cached(setup.withFixed(e), seed);
+  };
+  std::printf("\n%-24s %-28s %12s %12s %12s %20s\n", "catalog effect", "parameter", "step", "lower", "upper",
+              "detectable from");
+  std::vector<cmp::CandidateScore> ranking;
+  std::string why;
+  try {
+    ranking = cmp::diagnose(measured, fixed, plan, setup.compare).attribution.ranking;
+  } catch (const std::exception& e) {
+    why = e.what();
+  }
+  for (const auto& c : plan.candidates) {
+    std::string detect = "unknown";
+    for (const auto& r : ranking)
+      if (r.effect == c.effect && r.parameter == c.parameter) detect = soilbin_twin::core::formatNumber(r.detectable_amplitude);
+    std::printf("%-24s %-28s %12.4g %12.4g %12.4g %20s\n", c.effect.c_str(), c.parameter.c_str(), c.step, c.lower,
+                c.upper, detect.c_str());
+  }
+  if (ranking.empty())
+    std::printf("\ndetectable amplitudes: unknown until the baseline, replicates and fingerprints have run once on these "
+                "inputs with --out %s (%d found there; %s)\n",
+                out_dir.c_str(), reused, why.c_str());
+  else
+    std::printf("\ndetectable amplitudes from the noise floor and fingerprints of %s (%d evaluations reused, %d "
+                "missing): a hidden effect of that size reaches the significance threshold half the time\n",
+                out_dir.c_str(), reused, missing);
+  return 0;
+}
+
 int diagnoseCommand(const std::string& config_path, const std::string& horizontal_bag, const std::string& vertical_bag,
-                    const std::string& fusion_path, const std::string& out_dir, bool require_trajectory) {
+                    const std::string& fusion_path, const std::string& out_dir, bool require_trajectory,
+                    bool plan_only) {
   namespace cmp = soilbin_twin::compare;
   namespace tw = soilbin_twin::twin;
   const auto setup = cmp::DiagnosisSetup::loadFile(config_path);
@@ -272,10 +333,11 @@ int diagnoseCommand(const std::string& config_path, const std::string& horizonta
   // Every finished DEM evaluation is kept in the run directory under the digest of its inputs:
   // a rerun (after an interruption) answers from there; other inputs never match.
   namespace fs = std::filesystem;
-  fs::create_directories(out_dir);
   std::vector<std::string> bags{horizontal_bag};
   if (!vertical_bag.empty()) bags.push_back(vertical_bag);
   const auto inputs = tw::EvaluationInputs::of(set, bags, setup.compare_file);
+  if (plan_only) return printPlan(setup, measured, inputs, out_dir);
+  fs::create_directories(out_dir);
   const fs::path manifest = fs::path(out_dir) / "inputs.yaml";
   if (fs::exists(manifest)) {
     const auto changed = inputs.changedFrom(tw::EvaluationInputs::load(manifest.string()));
@@ -378,7 +440,7 @@ int main(int argc, char** argv) {
   twin_cmd->add_option("--effect", twin_effects, "effect NAME:KEY=VALUE[,KEY=VALUE...], with --set; repeatable")->needs(set_opt);
 
   std::string diag_config, diag_horizontal, diag_vertical, diag_fusion = "config/fusion.yaml", diag_out;
-  bool diag_require = false;
+  bool diag_require = false, diag_plan = false;
   auto* diag_cmd = app.add_subcommand("diagnose", "find the missing effect of the twin, add it, calibrate it");
   diag_cmd->add_option("--config", diag_config, "diagnosis configuration (config/diagnosis/*.yaml)")->required()->check(CLI::ExistingFile);
   diag_cmd->add_option("--horizontal", diag_horizontal, "horizontal (HP + sweep) pass bag")->required()->check(CLI::ExistingFile);
@@ -387,6 +449,9 @@ int main(int argc, char** argv) {
   diag_cmd->add_option("--out", diag_out, "run directory")->required();
   diag_cmd->add_flag("--require-trajectory", diag_require,
                      "stop when the measured trajectory cannot be trusted (default: leave it out and say so)");
+  diag_cmd->add_flag("--plan", diag_plan,
+                     "print the runs it will make and the detectable amplitudes (from --out's earlier evaluations), "
+                     "without a DEM step");
 
   std::string cmp_bag, cmp_twin, cmp_config = "config/compare.yaml", cmp_fusion = "config/fusion.yaml";
   bool cmp_require = false;
@@ -428,7 +493,8 @@ int main(int argc, char** argv) {
       for (const auto& e : twin_effects) model.effects.push_back(parseEffect(e));
       return twinSetCommand(twin_bag, twin_vertical, twin_set, twin_out, model);
     }
-    if (cmd == "diagnose") return diagnoseCommand(diag_config, diag_horizontal, diag_vertical, diag_fusion, diag_out, diag_require);
+    if (cmd == "diagnose")
+      return diagnoseCommand(diag_config, diag_horizontal, diag_vertical, diag_fusion, diag_out, diag_require, diag_plan);
     if (cmd == "compare") return compareCommand(cmp_bag, cmp_twin, cmp_config, cmp_fusion, cmp_require);
   } catch (const std::exception& e) {
     std::cerr << "soilbin " << cmd << ": " << e.what() << "\n";

@@ -117,7 +117,6 @@ EvaluationInputs EvaluationInputs::load(const std::string& path) {
 
 compare::TwinRunner cachedTwinRunner(compare::TwinRunner twin, const std::string& dir, const std::string& inputs_digest,
                                      int* hits) {
-  fs::create_directories(dir);
   auto mutex = std::make_shared<std::mutex>();
   return [twin = std::move(twin), dir, inputs_digest, hits, mutex](const std::vector<compare::EnabledEffect>& effects,
                                                                    unsigned seed) {
@@ -147,6 +146,7 @@ compare::TwinRunner cachedTwinRunner(compare::TwinRunner twin, const std::string
     e << YAML::BeginMap << YAML::Key << "key" << YAML::Value << YAML::DoubleQuoted << key.str() << YAML::Key
       << "signals" << YAML::Value << YAML::Load(signals.toYaml("evaluation", key.str(), 17)) << YAML::EndMap;
     std::lock_guard<std::mutex> lock(*mutex);
+    fs::create_directories(dir);
     const fs::path tmp = file.string() + ".part";
     {
       std::ofstream f(tmp);
