@@ -72,6 +72,7 @@ DiagnosisSetup DiagnosisSetup::loadFile(const std::string& path) {
     sel.ambiguity_odds = c.number("ambiguity_odds", sel.ambiguity_odds, Range::closed(1.0, 1e12));
     sel.add_when_ambiguous = c.boolean("add_when_ambiguous", sel.add_when_ambiguous);
     sel.parallel = static_cast<int>(c.integer("parallel", sel.parallel, Range::closed(1, 256)));
+    sel.scale_by_misfit = c.boolean("scale_by_misfit", sel.scale_by_misfit);
   }
   root.finish();
   try {
@@ -174,7 +175,8 @@ void saveSelection(const SelectionResult& s, const std::string& path) {
   e << YAML::BeginMap << YAML::Key << "format" << YAML::Value << "soilbin_selection" << YAML::Key << "version"
     << YAML::Value << 1 << YAML::Key << "components" << YAML::Value << s.dof << YAML::Key << "penalty_per_parameter"
     << YAML::Value << s.penalty << YAML::Key << "effect_beats_baseline" << YAML::Value << s.effect_beats_baseline
-    << YAML::Key << "ambiguous" << YAML::Value << s.ambiguous << YAML::Key << "chosen" << YAML::Value << s.chosen
+    << YAML::Key << "misfit_scale" << YAML::Value << s.misfit_scale << YAML::Key << "ambiguous" << YAML::Value
+    << s.ambiguous << YAML::Key << "chosen" << YAML::Value << s.chosen
     << YAML::Key << "verdict" << YAML::Value << YAML::DoubleQuoted << s.verdict << YAML::Key << "models" << YAML::Value
     << YAML::BeginSeq;
   for (const auto& m : s.models) {

@@ -40,7 +40,7 @@ struct CatalogEntry {
 ///        lower: 0.0, upper: 4.0e+7, fixed: {reference_height_m: 0.11}}
 ///   calibrator: {algorithm: LN_BOBYQA, max_evaluations: 8, xtol_rel: 0.02}
 ///   selection: {top_k: 3, criterion: bic, min_odds: 20, ambiguity_odds: 3,
-///               add_when_ambiguous: false, parallel: 1}   # SelectionConfig
+///               add_when_ambiguous: false, parallel: 1, scale_by_misfit: true}   # SelectionConfig
 /// ```
 /// The score test screens the catalog; the `top_k` screened candidates are calibrated and
 /// the choice is made by calibrated fit (model_selection.h).

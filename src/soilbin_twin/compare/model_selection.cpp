@@ -142,6 +142,17 @@ SelectionResult selectModel(const PassSignals& measured, const TwinRunner& twin,
     m.ic = m.chi2 + m.parameters * out.penalty;
     best_ic = std::min(best_ic, m.ic);
   }
+  if (selection.scale_by_misfit) {
+    for (const auto& m : out.models)
+      if (!m.failed && m.ic == best_ic)
+        out.misfit_scale = std::max(1.0, m.chi2 / std::max(1, out.dof - m.parameters));
+    best_ic = std::numeric_limits<double>::infinity();
+    for (auto& m : out.models) {
+      if (m.failed) continue;
+      m.ic = m.chi2 / out.misfit_scale + m.parameters * out.penalty;
+      best_ic = std::min(best_ic, m.ic);
+    }
+  }
   double total = 0.0;
   for (auto& m : out.models)
     if (!m.failed) total += std::exp(-0.5 * (m.ic - best_ic));
@@ -174,7 +185,9 @@ SelectionResult selectModel(const PassSignals& measured, const TwinRunner& twin,
   if (out.effect_beats_baseline && (!out.ambiguous || selection.add_when_ambiguous)) out.chosen = best.effect;
 
   std::ostringstream v;
-  v << "calibrated fit (" << selection.criterion << ", " << out.dof << " components): ";
+  v << "calibrated fit (" << selection.criterion << ", " << out.dof << " components";
+  if (out.misfit_scale > 1.0) v << ", chi2 scaled down by the best fit's misfit " << core::formatNumber(out.misfit_scale);
+  v << "): ";
   for (std::size_t i = 0; i < out.models.size(); ++i) {
     const auto& m = out.models[i];
     v << (i ? "; " : "") << m.name();
@@ -186,8 +199,24 @@ SelectionResult selectModel(const PassSignals& measured, const TwinRunner& twin,
     v << " " << percent(m.probability);
   }
   v << ". ";
-  if (best.effect.empty()) {
-    v << "No candidate beats the baseline: no missing effect the catalog can supply.";
+  const auto& att = diagnosis.attribution;
+  const bool above_noise = att.residual_above_noise;
+  if (best.effect.empty() && !above_noise) {
+    v << "No candidate beats the baseline and the residual is within the noise floor: no missing effect.";
+  } else if (best.effect.empty()) {
+    v << "Unexplained: the residual is above the noise floor (chi2 " << core::formatNumber(att.residual_chi2)
+      << " over " << att.dof << " components) but no catalog effect fits better than the baseline";
+    if (!att.unexplained.empty()) {
+      v << "; the remainder sits in ";
+      for (std::size_t i = 0; i < att.unexplained.size() && i < 2; ++i) {
+        char b[160];
+        std::snprintf(b, sizeof(b), "%s%s (%.0f %% of it, worst %s at %+.1f sigma)", i ? " and " : "",
+                      att.unexplained[i].group.c_str(), 100.0 * att.unexplained[i].share,
+                      att.unexplained[i].worst_component.c_str(), att.unexplained[i].worst_sigma);
+        v << b;
+      }
+    }
+    v << ".";
   } else if (!out.effect_beats_baseline) {
     v << best.effect << " is best but its odds against the baseline, " << oddsText(odds_vs_base) << ", are below "
       << oddsText(selection.min_odds) << ": nothing added.";

@@ -31,6 +31,10 @@ struct SelectionConfig {
   bool add_when_ambiguous = false;
   /// Calibrations that run at once (each in its own thread; the twin must be thread-safe).
   int parallel = 1;
+  /// When even the best model's χ² exceeds its degrees of freedom n − p, the noise floor
+  /// understates the scatter the data show: divide every χ² by that ratio (the Birge ratio,
+  /// only ever > 1) before the probabilities, so they are not overconfident.
+  bool scale_by_misfit = true;
   std::vector<std::string> validate() const;
 };
 
@@ -41,7 +45,7 @@ struct SelectedModel {
   double value = 0.0;          ///< calibrated parameter [parameter unit]
   int parameters = 0;          ///< 0 for the baseline, 1 for an effect
   double chi2 = 0.0;           ///< whitened residual χ² after calibration
-  double ic = 0.0;             ///< χ² + parameters·penalty
+  double ic = 0.0;             ///< χ²/misfit_scale + parameters·penalty
   double probability = 0.0;    ///< exp(−IC/2) normalised over the models compared
   int evaluations = 0;         ///< DEM evaluations its calibration made
   bool failed = false;         ///< every evaluation failed (left out of the comparison)
@@ -62,6 +66,7 @@ struct SelectionResult {
   std::vector<SelectedModel> models;  ///< by probability, descending (failed ones last)
   int dof = 0;                        ///< residual components compared
   double penalty = 0.0;               ///< per parameter
+  double misfit_scale = 1.0;          ///< χ² of the best model over its dof, when > 1 and used
   /// The best model is an effect whose odds against the baseline reach min_odds.
   bool effect_beats_baseline = false;
   /// The best two models are within ambiguity_odds of each other.

@@ -211,7 +211,10 @@ TEST(ModelSelection, TheHiddenEffectWinsByCalibratedFitWithAProbabilityThatMeans
   for (const auto& m : r.models) sum += m.probability;
   EXPECT_NEAR(sum, 1.0, 1e-12);
   EXPECT_NEAR(r.penalty, std::log(static_cast<double>(r.dof)), 1e-12);
-  for (const auto& m : r.models) EXPECT_NEAR(m.ic, m.chi2 + m.parameters * r.penalty, 1e-9);
+  EXPECT_GE(r.misfit_scale, 1.0);
+  for (const auto& m : r.models) EXPECT_NEAR(m.ic, m.chi2 / r.misfit_scale + m.parameters * r.penalty, 1e-9);
+  // the best model's scaled χ² is at most its degrees of freedom
+  EXPECT_LE(r.models.front().chi2 / r.misfit_scale, r.dof - 1 + 1e-9);
 }
 
 TEST(ModelSelection, TheBaselineWinsOnAControlAndNothingIsAdded) {
