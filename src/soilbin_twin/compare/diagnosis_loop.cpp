@@ -67,7 +67,7 @@ DiagnosisSetup DiagnosisSetup::loadFile(const std::string& path) {
     const auto c = n.child("selection");
     auto& sel = s.selection;
     sel.top_k = static_cast<int>(c.integer("top_k", sel.top_k, Range::closed(1, 100)));
-    sel.criterion = c.choice("criterion", sel.criterion, {"bic", "aic"});
+    sel.criterion = c.choice("criterion", sel.criterion, {"significance", "bic", "aic"});
     sel.min_odds = c.number("min_odds", sel.min_odds, Range::closed(1.0, 1e12));
     sel.ambiguity_odds = c.number("ambiguity_odds", sel.ambiguity_odds, Range::closed(1.0, 1e12));
     sel.add_when_ambiguous = c.boolean("add_when_ambiguous", sel.add_when_ambiguous);

@@ -39,7 +39,7 @@ struct CatalogEntry {
 ///     - {effect: depth_compaction, parameter: cohesion_gradient_j_per_m4, step: 2.0e+6,
 ///        lower: 0.0, upper: 4.0e+7, fixed: {reference_height_m: 0.11}}
 ///   calibrator: {algorithm: LN_BOBYQA, max_evaluations: 8, xtol_rel: 0.02}
-///   selection: {top_k: 3, criterion: bic, min_odds: 20, ambiguity_odds: 3,
+///   selection: {top_k: 3, criterion: significance, min_odds: 20, ambiguity_odds: 3,
 ///               add_when_ambiguous: false, parallel: 1, scale_by_misfit: true}   # SelectionConfig
 /// ```
 /// The score test screens the catalog; the `top_k` screened candidates are calibrated and

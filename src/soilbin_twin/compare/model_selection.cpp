@@ -17,7 +17,8 @@ namespace soilbin_twin::compare {
 std::vector<std::string> SelectionConfig::validate() const {
   std::vector<std::string> e;
   if (top_k < 1) e.push_back("selection.top_k = " + std::to_string(top_k) + " must be >= 1");
-  if (criterion != "bic" && criterion != "aic") e.push_back("selection.criterion = '" + criterion + "' is not bic or aic");
+  if (criterion != "significance" && criterion != "bic" && criterion != "aic")
+    e.push_back("selection.criterion = '" + criterion + "' is not significance, bic or aic");
   if (!(min_odds >= 1.0) || !std::isfinite(min_odds))
     e.push_back("selection.min_odds = " + core::formatNumber(min_odds) + " must be a finite number >= 1");
   if (!(ambiguity_odds >= 1.0) || !std::isfinite(ambiguity_odds))
@@ -134,7 +135,13 @@ SelectionResult selectModel(const PassSignals& measured, const TwinRunner& twin,
   }
   if (use.empty()) throw std::runtime_error("model selection: no residual component is valid in every model");
   out.dof = static_cast<int>(use.size());
-  out.penalty = selection.criterion == "bic" ? std::log(static_cast<double>(use.size())) : 2.0;
+  if (selection.criterion == "significance") {
+    const int nu = diagnosis.noise.replicates > 1 ? diagnosis.noise.replicates - 1 : 0;
+    const double t = studentTQuantile(config.attribution.significance_sigma, nu);
+    out.penalty = t * t;
+  } else {
+    out.penalty = selection.criterion == "bic" ? std::log(static_cast<double>(use.size())) : 2.0;
+  }
   double best_ic = std::numeric_limits<double>::infinity();
   for (auto& m : out.models) {
     if (m.failed) continue;

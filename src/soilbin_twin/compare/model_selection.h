@@ -20,8 +20,14 @@ struct SelectionConfig {
   /// towards the measurement (CandidateScore::helps).
   int top_k = 3;
   /// Penalty per calibrated parameter in the information criterion IC = χ² + p·penalty:
-  /// `bic` ln(n) for n residual components (Schwarz 1978), `aic` 2 (Akaike 1974).
-  std::string criterion = "bic";
+  /// `significance` the screening's score threshold t² (Student-t with ν = replicates − 1
+  /// at the attribution's significance_sigma: the noise floor is estimated from few beds, so
+  /// a parameter fitted to bed noise alone lowers χ² by about that much at worst), `bic`
+  /// ln(n) for n residual components (Schwarz 1978), `aic` 2 (Akaike 1974). With an
+  /// estimated covariance the last two let one parameter fitted to bed noise win: on the
+  /// tiny bed's clean control capillary cohesion lowered χ² from 29.4 to 12.7 (BIC penalty
+  /// 3.3, threshold t² = 29.5).
+  std::string criterion = "significance";
   /// An effect is added only when its probability is at least this many times the
   /// baseline's (odds; 20 ⇔ ΔIC ≥ 6).
   double min_odds = 20.0;

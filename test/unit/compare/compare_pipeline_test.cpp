@@ -210,7 +210,11 @@ TEST(ModelSelection, TheHiddenEffectWinsByCalibratedFitWithAProbabilityThatMeans
   double sum = 0.0;
   for (const auto& m : r.models) sum += m.probability;
   EXPECT_NEAR(sum, 1.0, 1e-12);
-  EXPECT_NEAR(r.penalty, std::log(static_cast<double>(r.dof)), 1e-12);
+  const double t = studentTQuantile(kCfg.attribution.significance_sigma, d.noise.replicates - 1);
+  EXPECT_NEAR(r.penalty, t * t, 1e-9) << "criterion significance: the screening's threshold";
+  sel.criterion = "bic";
+  EXPECT_NEAR(selectModel(measured, runToy, d, plan(), kCfg, selectionCalibrator(), sel).penalty,
+              std::log(static_cast<double>(r.dof)), 1e-12);
   EXPECT_GE(r.misfit_scale, 1.0);
   for (const auto& m : r.models) EXPECT_NEAR(m.ic, m.chi2 / r.misfit_scale + m.parameters * r.penalty, 1e-9);
   // the best model's scaled χ² is at most its degrees of freedom

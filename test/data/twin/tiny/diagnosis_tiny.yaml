@@ -17,3 +17,4 @@ diagnosis:
     - {effect: soil_tool_friction, parameter: friction_increase, step: 0.3, lower: 0.0, upper: 1.5}
     - {effect: particle_interlocking, parameter: friction_increase, step: 0.2, lower: 0.0, upper: 1.0}
   calibrator: {algorithm: LN_BOBYQA, max_evaluations: 7, xtol_rel: 0.02}
+  selection: {top_k: 2}   # the two best screened candidates are calibrated (CI time)
