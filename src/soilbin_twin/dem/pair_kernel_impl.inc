@@ -2,8 +2,9 @@
 // Body of the SIMD particle-pair kernel (pair_kernel.h), compiled once per instruction set:
 // pair_kernel.cpp (x86-64 baseline) and pair_kernel_avx2.cpp (-mavx2). Define
 // SOILBIN_PAIR_KERNEL_NAME before including. Everything else here has internal linkage,
-// so the two builds never mix. Each statement mirrors one line of contactForce()
-// (contact_law.h) or of the scalar pair setup in Simulation::Impl::pairPhase(); keep them in step.
+// so the two builds never mix. The arithmetic is the contact law's own (contact_law.h:
+// spherePair(), normalAndTangential()), instantiated for four lanes: this file only loads,
+// stores and supplies the lane type.
 
 #include <cstring>
 
@@ -13,7 +14,6 @@ namespace soilbin_twin::dem::detail {
 namespace {
 
 typedef double vd __attribute__((vector_size(32)));
-typedef long long vm __attribute__((vector_size(32)));
 typedef double v2d __attribute__((vector_size(16)));
 
 inline vd ld(const double* p) {
@@ -42,6 +42,23 @@ inline vd vsqrt(vd a) {
 #endif
 }
 
+// Four contacts per value (lane_math.h); internal linkage, so this build's instantiations
+// of the law stay its own.
+struct Lanes4 {
+  using V = vd;
+  using M = decltype(vd{} > vd{});  // the comparison's own mask type
+  static SOILBIN_LANES_INLINE V splat(double a) { return vd{a, a, a, a}; }
+  static SOILBIN_LANES_INLINE V sqrt(V a) { return vsqrt(a); }
+  static SOILBIN_LANES_INLINE V select(M m, V a, V b) { return m ? a : b; }
+  static SOILBIN_LANES_INLINE bool any(M m) { return (m[0] | m[1] | m[2] | m[3]) != 0; }
+};
+using V3 = Vec3<Lanes4>;
+
+// The LawConstants of four contacts.
+struct CoefLanes {
+  vd k1_per_radius, k2_over_k1, d0_factor, mu_s, stiffness_factor, damping2, cohesion;
+};
+
 // The body, with the row stride a compile-time constant (kS > 0: every field at a fixed
 // offset, no stride arithmetic or spilled field pointers) or ch.cap at run time (kS = 0).
 template <int kS>
@@ -49,20 +66,21 @@ void kernelBody(const PairKernelArgs& ch) {
   const int S = kS > 0 ? kS : ch.cap;
   const double* in = ch.in;
   double* out = ch.out;
-  const vd zero = splat(0.0), one = splat(1.0), half = splat(0.5);
-  const vd dt = splat(ch.dt), coh_c = splat(ch.cohesion_area_c), coh_q = splat(ch.cohesion_area_q), maxov = splat(ch.max_overlap_fraction);
-  vd k1pr = zero, k2k1 = zero, d0f = zero, mus = zero, sf = zero, df2 = zero, coh = zero;
+  double* geo = ch.contact_out;
+  const vd zero = splat(0.0), one = splat(1.0);
+  const vd dt = splat(ch.dt);
+  CoefLanes q{zero, zero, zero, zero, zero, zero, zero};
   auto coefLanes = [&](int c) {
     if (ch.uniform) {
-      const KernelCoef& q = ch.coef[ch.pair];
-      k1pr = splat(q.k1_per_radius); k2k1 = splat(q.k2_over_k1); d0f = splat(q.d0_factor);
-      mus = splat(q.mu_s); sf = splat(q.stiffness_factor); df2 = splat(q.damping2); coh = splat(q.cohesion);
+      const LawConstants& k = ch.coef[ch.pair];
+      q = CoefLanes{splat(k.k1_per_radius), splat(k.k2_over_k1), splat(k.d0_factor), splat(k.mu_s),
+                    splat(k.stiffness_factor), splat(k.damping2), splat(k.cohesion)};
       return;
     }
     for (int l = 0; l < 4; ++l) {
-      const KernelCoef& q = ch.coef[ch.cpair[c + l]];
-      k1pr[l] = q.k1_per_radius; k2k1[l] = q.k2_over_k1; d0f[l] = q.d0_factor;
-      mus[l] = q.mu_s; sf[l] = q.stiffness_factor; df2[l] = q.damping2; coh[l] = q.cohesion;
+      const LawConstants& k = ch.coef[ch.cpair[c + l]];
+      q.k1_per_radius[l] = k.k1_per_radius; q.k2_over_k1[l] = k.k2_over_k1; q.d0_factor[l] = k.d0_factor;
+      q.mu_s[l] = k.mu_s; q.stiffness_factor[l] = k.stiffness_factor; q.damping2[l] = k.damping2; q.cohesion[l] = k.cohesion;
     }
   };
   if (ch.uniform) coefLanes(0);
@@ -70,73 +88,30 @@ void kernelBody(const PairKernelArgs& ch) {
     auto I = [&](int f) { return ld(in + static_cast<size_t>(f) * S + c); };
     auto O = [&](int f, vd v) { st(out + static_cast<size_t>(f) * S + c, v); };
     if (!ch.uniform) coefLanes(c);
-    const vd dx = I(kDx), dy = I(kDy), dz = I(kDz), d2 = I(kD2);
-    const vd ri = I(kRi), rj = I(kRj);
-    // geometry (pairForces): dist, overlap, unit normal j -> i, lever arms
-    const vd rs = ri + rj;
-    const vd dist = vsqrt(d2);
-    const vd delta = rs - dist;
-    const vm pos = dist > zero;
-    const vd nx = pos ? dx / dist : zero, ny = pos ? dy / dist : zero, nz = pos ? dz / dist : one;
-    const vd si = -(ri - half * delta), sj = rj - half * delta;
-    const vd aix = si * nx, aiy = si * ny, aiz = si * nz;
-    const vd ajx = sj * nx, ajy = sj * ny, ajz = sj * nz;
-    // v_rel = v_i + w_i x a_i - v_j - w_j x a_j
-    const vd wix = I(kWix), wiy = I(kWiy), wiz = I(kWiz), wjx = I(kWjx), wjy = I(kWjy), wjz = I(kWjz);
-    const vd vrx = ((I(kVix) + (wiy * aiz - wiz * aiy)) - I(kVjx)) - (wjy * ajz - wjz * ajy);
-    const vd vry = ((I(kViy) + (wiz * aix - wix * aiz)) - I(kVjy)) - (wjz * ajx - wjx * ajz);
-    const vd vrz = ((I(kViz) + (wix * aiy - wiy * aix)) - I(kVjz)) - (wjx * ajy - wjy * ajx);
-    const vd rstar = I(kRstar);  // ri * rj / rs, fixed per list entry (Simulation::Impl::entryConstants)
-    // hysteretic spring: F = max(0, min(K1 d, K2 (d - d0)))
-    const vd k1 = k1pr * rstar;
-    const vd k2 = k1 * k2k1;
-    const vd d0 = I(kH0);
-    const vd f_load = k1 * delta;
-    const vd f_unload = k2 * (delta - d0);
-    const vm loading = f_load <= f_unload;
-    const vd fs = loading ? f_load : ((zero < f_unload) ? f_unload : zero);
-    O(kO0, loading ? delta * d0f : d0);
-    const vd vn = (vrx * nx + vry * ny) + vrz * nz;
-    // linear cohesion F = k A, A = (c r*) delta - q delta^2 (q = 0 leaves the first term exact)
-    const vd fn = (coh > zero) ? fs - coh * ((coh_c * rstar) * delta - coh_q * (delta * delta)) : fs;
-    // tangential spring, rotated into the tangent plane, with the Coulomb cap
-    const vd vtx = vrx - vn * nx, vty = vry - vn * ny, vtz = vrz - vn * nz;
-    vd xx = I(kH1), xy = I(kH2), xz = I(kH3);
-    const vd xi2 = (xx * xx + xy * xy) + xz * xz;
-    const vd xd = (xx * nx + xy * ny) + xz * nz;
-    const vd px = xx - xd * nx, py = xy - xd * ny, pz = xz - xd * nz;
-    const vd nn2 = (px * px + py * py) + pz * pz;
-    const vm has_xi = xi2 > zero, has_nn = nn2 > zero;
-    const vd scale = vsqrt(xi2 / nn2);
-    xx = has_xi ? (has_nn ? px * scale : px) : xx;
-    xy = has_xi ? (has_nn ? py * scale : py) : xy;
-    xz = has_xi ? (has_nn ? pz * scale : pz) : xz;
-    xx = xx + vtx * dt; xy = xy + vty * dt; xz = xz + vtz * dt;
-    const vd kt = sf * k1;
-    const vd ct = I(kCt);  // df2 * sqrt(m* kt), fixed per list entry
-    const vd mkt = -kt;
-    vd ftx = mkt * xx - ct * vtx, fty = mkt * xy - ct * vty, ftz = mkt * xz - ct * vtz;
-    const vd cap = mus * fs;
-    const vd ft2 = (ftx * ftx + fty * fty) + ftz * ftz;
-    const vm slip = ft2 > cap * cap;
-    if ((slip[0] | slip[1] | slip[2] | slip[3]) != 0) {  // sliding lanes only (skips 1 sqrt + 4 div)
-      const vd fac = (ft2 > zero) ? cap / vsqrt(ft2) : zero;
-      ftx = slip ? ftx * fac : ftx; fty = slip ? fty * fac : fty; ftz = slip ? ftz * fac : ftz;
-      xx = slip ? (-(ftx + ct * vtx)) / kt : xx;
-      xy = slip ? (-(fty + ct * vty)) / kt : xy;
-      xz = slip ? (-(ftz + ct * vtz)) / kt : xz;
-    }
-    O(kO1, xx); O(kO2, xy); O(kO3, xz);
-    const vd fx = fn * nx + ftx, fy = fn * ny + fty, fz = fn * nz + ftz;
-    O(kFx, fx); O(kFy, fy); O(kFz, fz);
-    // a x F + torque_i (zero without a rolling spring), as pairForces adds them
-    O(kTix, (aiy * fz - aiz * fy) + zero); O(kTiy, (aiz * fx - aix * fz) + zero); O(kTiz, (aix * fy - aiy * fx) + zero);
-    O(kTjx, (ajy * fz - ajz * fy) + zero); O(kTjy, (ajz * fx - ajx * fz) + zero); O(kTjz, (ajx * fy - ajy * fx) + zero);
+    SpherePair<Lanes4> g;
+    spherePair<Lanes4>(V3{I(kDx), I(kDy), I(kDz)}, I(kD2), I(kRi), I(kRj), V3{I(kVix), I(kViy), I(kViz)},
+                       V3{I(kWix), I(kWiy), I(kWiz)}, V3{I(kVjx), I(kVjy), I(kVjz)}, V3{I(kWjx), I(kWjy), I(kWjz)},
+                       ch.max_overlap_fraction, g);
+    vd d0 = I(kH0);
+    V3 xi{I(kH1), I(kH2), I(kH3)};
+    vd fs, fn;
+    V3 f;
+    normalAndTangential<Lanes4>(q, ch.cohesion_area, false, false, g.n, g.delta, I(kRstar), zero, I(kCt), g.v_rel, dt,
+                                d0, xi, fs, fn, f);
+    O(kO0, d0); O(kO1, xi.x); O(kO2, xi.y); O(kO3, xi.z);
+    O(kFx, f.x); O(kFy, f.y); O(kFz, f.z);
+    // a x F + torque_i (zero: no rolling spring here), as the scalar pair loop adds them
+    const V3 ti = cross(g.arm_i, f), tj = cross(g.arm_j, f);
+    O(kTix, ti.x + zero); O(kTiy, ti.y + zero); O(kTiz, ti.z + zero);
+    O(kTjx, tj.x + zero); O(kTjy, tj.y + zero); O(kTjz, tj.z + zero);
     O(kFs, fs);
-    O(kDelta, delta);
-    // blow-up guard of pairForces: delta > maxov min(r_i, r_j) || !(dist > 0)
-    const vd rmin = (rj < ri) ? rj : ri;
-    O(kOverlapFlag, ((delta > maxov * rmin) | (d2 > zero ? vm{0, 0, 0, 0} : vm{-1, -1, -1, -1})) ? one : zero);
+    O(kDelta, g.delta);
+    O(kOverlapFlag, g.too_deep ? one : zero);
+    if (geo) {  // what the contact effects read (PairKernelArgs::contact_out)
+      auto G = [&](int fld, vd v) { st(geo + static_cast<size_t>(fld) * S + c, v); };
+      G(kNx, g.n.x); G(kNy, g.n.y); G(kNz, g.n.z);
+      G(kVrx, g.v_rel.x); G(kVry, g.v_rel.y); G(kVrz, g.v_rel.z);
+    }
   }
 }
 

@@ -185,7 +185,8 @@ struct Simulation::Impl {
   double time = 0.0;
   int64_t steps = 0;
   SimulationStats stats;
-  std::vector<PairCoefficients> coef;
+  std::vector<PairCoefficients> coef;  // per material pair (mixPair())
+  std::vector<LawConstants> law;       // the same as the law reads them (lawConstants())
   int nm = 0;
 
   // spheres
@@ -218,9 +219,8 @@ struct Simulation::Impl {
   std::vector<std::vector<GeoRecord>> records;  // per thread
   std::vector<Flag> flags;                      // per thread: the pair phase's
   std::vector<Flag> iflags;                     // per thread: the integration's
-  // SIMD pair path (pair_kernel.h): per material pair constants, one chunk buffer per
-  // thread, and whether the contact options are the ones the kernel implements
-  std::vector<detail::KernelCoef> kcoef;
+  // SIMD pair path (pair_kernel.h): one chunk buffer per thread, and whether the contact
+  // options are the ones the kernel implements
   std::vector<PairChunk> chunks;
   std::vector<std::vector<ChunkRowSum>> row_sums;  // per thread: a chunk's row sums
   bool simd_pairs = false;
@@ -279,20 +279,11 @@ struct Simulation::Impl {
     if (prepared) return;
     nm = materials.size();
     coef.assign(nm * nm, PairCoefficients{});
+    law.assign(nm * nm, LawConstants{});
     for (int a = 0; a < nm; ++a)
-      for (int b = 0; b < nm; ++b) {
-        if (!materials.hasPair(a, b)) continue;
-        const auto& p = materials.pair(a, b);
-        PairCoefficients c;
-        c.k1_per_radius = 5.0 * std::min(materials.material(a).yield_strength_pa, materials.material(b).yield_strength_pa);
-        c.k2_over_k1 = 1.0 / (p.restitution * p.restitution);
-        c.mu_s = p.static_friction;
-        c.mu_r = p.rolling_friction;
-        c.damping_factor = p.damping_factor;
-        c.stiffness_factor = p.stiffness_factor;
-        c.cohesion = p.cohesion_energy_density_j_per_m3;
-        coef[a * nm + b] = c;
-      }
+      for (int b = 0; b < nm; ++b)
+        if (materials.hasPair(a, b)) coef[a * nm + b] = mixPair(materials.material(a), materials.material(b), materials.pair(a, b));
+    for (int q = 0; q < nm * nm; ++q) law[q] = lawConstants(coef[q]);
     // smallest sphere per particle material, and whether two bodies of it can touch (the
     // elements of one clump never do: a lone sensor clump needs no sensor-sensor pair)
     std::vector<double> rmin(nm, std::numeric_limits<double>::infinity());
@@ -330,17 +321,8 @@ struct Simulation::Impl {
     }
     // stiffness check
     auto check = [&](int a, int b, double rs, double ms, const std::string& what) {
-      const auto& c = pc(a, b);
-      const double k1 = c.k1_per_radius * rs;
-      const double k = std::max(k1 * c.k2_over_k1, c.stiffness_factor * k1);
-      const double period = 2.0 * kPi * std::sqrt(ms / k);
-      if (dt * cfg.min_steps_per_contact_period > period)
-        throw UnstableTimeStepError(
-            "time step " + fmt(dt) + " s refused: " + what + " (" + materials.material(a).name + ", " +
-            materials.material(b).name + ") has stiffness k = " + fmt(k) + " N/m and m* = " + fmt(ms) +
-            " kg, oscillation period 2 pi sqrt(m*/k) = " + fmt(period) + " s, i.e. " + fmt(period / dt) +
-            " steps per period, fewer than min_steps_per_contact_period = " + fmt(cfg.min_steps_per_contact_period) +
-            "; the largest accepted step is " + fmt(period / cfg.min_steps_per_contact_period) + " s");
+      checkContactTimeStep(dt, cfg.min_steps_per_contact_period, stiffestSpring(pc(a, b), rs), ms,
+                           what + " (" + materials.material(a).name + ", " + materials.material(b).name + ")");
     };
     for (int a = 0; a < nm; ++a) {
       if (std::isinf(rmin[a])) continue;
@@ -352,20 +334,7 @@ struct Simulation::Impl {
       }
       for (int g : geo_mats) check(a, g, rmin[a], ma, "sphere-geometry pair");
     }
-    kcoef.assign(nm * nm, detail::KernelCoef{});
     e_rstar.clear();
-    for (int q = 0; q < nm * nm; ++q) {
-      const auto& c = coef[q];
-      auto& k = kcoef[q];
-      k.k1_per_radius = c.k1_per_radius;
-      k.k2_over_k1 = c.k2_over_k1;
-      k.d0_factor = 1.0 - 1.0 / c.k2_over_k1;  // as contactForce(): d0 = delta (1 - K1/K2)
-      k.mu_s = c.mu_s;
-      k.stiffness_factor = c.stiffness_factor;
-      k.damping2 = c.damping_factor * 2.0;
-      k.cohesion = c.cohesion;
-      k.mu_r = cfg.model.rolling_model == RollingModel::kConstantTorque ? c.mu_r : 0.0;
-    }
     simd_pairs = cfg.model.damping_mode == DampingMode::kTangential && cfg.model.rolling_model != RollingModel::kEpsd && hs == 4;
     chunks.resize(nt);
     row_sums.resize(nt);
@@ -758,22 +727,25 @@ struct Simulation::Impl {
             }
             continue;
           }
-          const double dist = std::sqrt(d2);
+          detail::SpherePair<detail::ScalarLanes> sp;
+          detail::spherePair<detail::ScalarLanes>(detail::lanes(d), d2, ri, r[j], detail::lanes(vi), detail::lanes(wi),
+                                                  detail::lanes(v[j]), detail::lanes(w[j]), maxov, sp);
+          if (sp.too_deep) fl.set(i, kOverlap, sp.delta);
           ContactGeometry g;
-          g.delta = rs - dist;
-          if (g.delta > maxov * std::min(ri, r[j]) || !(dist > 0.0)) fl.set(i, kOverlap, g.delta);
-          g.n = dist > 0.0 ? Eigen::Vector3d(d / dist) : Eigen::Vector3d::UnitZ();
-          const Eigen::Vector3d ai = -(ri - 0.5 * g.delta) * g.n;
-          const Eigen::Vector3d aj = (r[j] - 0.5 * g.delta) * g.n;
+          g.delta = sp.delta;
+          g.n = detail::eigen(sp.n);
+          const Eigen::Vector3d ai = detail::eigen(sp.arm_i);
+          const Eigen::Vector3d aj = detail::eigen(sp.arm_j);
           const Eigen::Vector3d point = xi + ai;
-          g.v_rel = vi + wi.cross(ai) - v[j] - w[j].cross(aj);
+          g.v_rel = detail::eigen(sp.v_rel);
           g.w_rel = wi - w[j];
           g.r_star = ri * r[j] / rs;
           g.m_star = mi * m[j] / (mi + m[j]);
           g.arm_i = armTo(i, point, ri - 0.5 * g.delta);
           g.arm_j = armTo(j, point, r[j] - 0.5 * g.delta);
           ContactResult out;
-          contactForce(pc(mati, mat[j]), opt, g, dt, h, out);
+          const LawConstants& lc = law[mati * nm + mat[j]];
+          contactForce(lc, tangentialDamping(lc, g.r_star, g.m_star), opt, g, dt, h, out);
           Fi += out.force;
           Ti += ai.cross(out.force) + out.torque_i;
           Mi += out.rolling_i;
@@ -824,11 +796,8 @@ struct Simulation::Impl {
       const double rs = r[i] + r[j];
       const double r_star = r[i] * r[j] / rs;
       const double m_star = m[i] * m[j] / (m[i] + m[j]);
-      const detail::KernelCoef& c = kcoef[mat[i] * nm + mat[j]];
-      const double k1 = c.k1_per_radius * r_star;
-      const double kt = c.stiffness_factor * k1;
       e_rstar[k] = r_star;
-      e_ct[k] = c.damping2 * std::sqrt(m_star * kt);
+      e_ct[k] = tangentialDamping(law[mat[i] * nm + mat[j]], r_star, m_star);
       e_pair[k] = mat[i] * nm + mat[j];
     }
   }
@@ -922,9 +891,9 @@ struct Simulation::Impl {
     auto& row_f = row_sums[tid];
     if (static_cast<int>(row_f.size()) < kChunkTarget) row_f.resize(kChunkTarget);
     detail::PairKernelArgs ka;
-    ka.coef = kcoef.data();
+    ka.coef = law.data();
     ka.dt = dt;
-    detail::setCohesionArea(cfg.model.cohesion_area, ka);
+    ka.cohesion_area = cfg.model.cohesion_area;
     ka.max_overlap_fraction = cfg.max_overlap_fraction;
     const bool any_clump = !clumps.empty();
     const size_t S = kCap > 0 ? static_cast<size_t>(kCap) : static_cast<size_t>(ch.cap);
@@ -1023,7 +992,7 @@ struct Simulation::Impl {
         // A[j] -= F directly. A[i] += Fi for every row at the end (adding +0 to a row
         // without contacts changes nothing: A never holds -0).
         std::fill(RowF, RowF + (row - row0), ChunkRowSum{});
-        const double uniform_mu_r = uniform ? kcoef[pair0].mu_r : -1.0;
+        const double uniform_mu_r = uniform ? law[pair0].mu_r : -1.0;
         // one copy of the loop without the clump-arm code (no clumps: the common case)
         auto scatter = [&](auto clump_tag) {
           constexpr bool kClump = decltype(clump_tag)::value;
@@ -1042,7 +1011,7 @@ struct Simulation::Impl {
             const Eigen::Vector3d tI(out[detail::kTix * S + c], out[detail::kTiy * S + c], out[detail::kTiz * S + c]);
             const Eigen::Vector3d tJ(out[detail::kTjx * S + c], out[detail::kTjy * S + c], out[detail::kTjz * S + c]);
             double roll_i = 0.0, roll_j = 0.0;
-            const double mu_r = uniform_mu_r >= 0.0 ? uniform_mu_r : kcoef[Cp[c]].mu_r;
+            const double mu_r = uniform_mu_r >= 0.0 ? uniform_mu_r : law[Cp[c]].mu_r;
             if (rolling && mu_r > 0.0) {
               const double ri = in[detail::kRi * S + c], rj = in[detail::kRj * S + c];  // R[i], R[j]
               double arm_i = ri - 0.5 * delta, arm_j = rj - 0.5 * delta;
@@ -1054,8 +1023,8 @@ struct Simulation::Impl {
                 arm_i = armTo(i, point, arm_i);
                 arm_j = armTo(j, point, arm_j);
               }
-              roll_i = mu_r * fs * arm_i;
-              roll_j = mu_r * fs * arm_j;
+              roll_i = detail::rollingTorque<detail::ScalarLanes>(mu_r, fs, arm_i);
+              roll_j = detail::rollingTorque<detail::ScalarLanes>(mu_r, fs, arm_j);
             }
             // Fi = 0 + F1 + F2 ... per row, as scalars (selects, no branch, no stack round trip)
             fix = (first ? 0.0 : fix) + F.x(); fiy = (first ? 0.0 : fiy) + F.y(); fiz = (first ? 0.0 : fiz) + F.z();
@@ -1204,7 +1173,8 @@ struct Simulation::Impl {
       g.v_rel = v[i] + w[i].cross(ai) - vgeo;
       g.w_rel = w[i] - wgeo;
       ContactResult out;
-      contactForce(pc(mat[i], gmat), opt, g, dt, h, out);
+      const LawConstants& lc = law[mat[i] * nm + gmat];
+      contactForce(lc, tangentialDamping(lc, g.r_star, g.m_star), opt, g, dt, h, out);
       fg[i] += out.force;
       tg[i] += ai.cross(out.force) + out.torque_i;
       mrg[i] += out.rolling_i;

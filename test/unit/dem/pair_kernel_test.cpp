@@ -35,13 +35,7 @@ void runKernelCase(void (*kernel)(const detail::PairKernelArgs&), const char* na
   pc[0].mu_r = 0.3; pc[0].damping_factor = 0.3; pc[0].stiffness_factor = 0.85; pc[0].cohesion = 0.0;
   pc[1] = pc[0];
   pc[1].cohesion = 3.0e4; pc[1].mu_s = 0.2; pc[1].damping_factor = 0.05;
-  std::vector<detail::KernelCoef> kc(2);
-  for (int q = 0; q < 2; ++q) {
-    kc[q].k1_per_radius = pc[q].k1_per_radius; kc[q].k2_over_k1 = pc[q].k2_over_k1;
-    kc[q].d0_factor = 1.0 - 1.0 / pc[q].k2_over_k1; kc[q].mu_s = pc[q].mu_s;
-    kc[q].stiffness_factor = pc[q].stiffness_factor; kc[q].damping2 = pc[q].damping_factor * 2.0;
-    kc[q].cohesion = pc[q].cohesion; kc[q].mu_r = pc[q].mu_r;
-  }
+  std::vector<LawConstants> kc = {lawConstants(pc[0]), lawConstants(pc[1])};
   const double dt = 9.2e-6;
   for (int uniform = 0; uniform < 2; ++uniform) {
     const int n = 203;  // not a multiple of 4: padding lanes
@@ -68,6 +62,7 @@ void runKernelCase(void (*kernel)(const detail::PairKernelArgs&), const char* na
     }
     const int cap = (n + 3) & ~3;
     std::vector<double> in(static_cast<size_t>(detail::kInFields) * cap), out(static_cast<size_t>(detail::kOutFields) * cap);
+    std::vector<double> contact_out(static_cast<size_t>(detail::kContactOutFields) * cap);
     std::vector<int32_t> cp(cap);
     for (int c = 0; c < cap; ++c) {
       const Pair& q = pairs[std::min(c, n - 1)];
@@ -87,15 +82,16 @@ void runKernelCase(void (*kernel)(const detail::PairKernelArgs&), const char* na
     detail::PairKernelArgs ka;
     ka.n = n; ka.cap = cap; ka.in = in.data(); ka.out = out.data(); ka.cpair = cp.data();
     ka.uniform = uniform != 0; ka.pair = 1; ka.coef = kc.data(); ka.dt = dt;
-    detail::setCohesionArea(area, ka);
+    ka.cohesion_area = area;
     ka.max_overlap_fraction = 0.3;
+    ka.contact_out = contact_out.data();
     kernel(ka);
     ContactModelOptions opt;  // kTangential, kConstantTorque
     opt.cohesion_area = area;
     int slid = 0;
     for (int c = 0; c < n; ++c) {
       const Pair& q = pairs[c];
-      // the scalar path of Simulation::Impl::pairForces()
+      // the scalar pair setup, written with Eigen here (the engine's is spherePair())
       const double rs = q.ri + q.rj;
       const double dist = std::sqrt(q.d.squaredNorm());
       ContactGeometry g;
@@ -120,6 +116,10 @@ void runKernelCase(void (*kernel)(const detail::PairKernelArgs&), const char* na
       for (int s = 0; s < 4; ++s) EXPECT_TRUE(sameBits(o(detail::kO0 + s), h[s])) << name << " contact " << c << " history " << s;
       EXPECT_TRUE(sameBits(o(detail::kFs), res.normal_spring)) << name << " contact " << c;
       EXPECT_TRUE(sameBits(o(detail::kDelta), g.delta)) << name << " contact " << c;
+      for (int a = 0; a < 3; ++a) {  // what the contact effects read
+        EXPECT_TRUE(sameBits(contact_out[static_cast<size_t>(detail::kNx + a) * cap + c], g.n[a])) << name << " contact " << c;
+        EXPECT_TRUE(sameBits(contact_out[static_cast<size_t>(detail::kVrx + a) * cap + c], g.v_rel[a])) << name << " contact " << c;
+      }
       const bool flag = g.delta > 0.3 * std::min(q.ri, q.rj) || !(dist > 0.0);
       EXPECT_EQ(o(detail::kOverlapFlag) != 0.0, flag) << name << " contact " << c;
       const double ftn = (res.force - res.normal_total * g.n).norm();
