@@ -10,8 +10,14 @@ add_library(soilbin_dem
   clump_template.cpp
   motion_profile.cpp
   simulation.cpp
-  pair_kernel.cpp
-  pair_kernel_avx2.cpp
+  engine/neighbor_list.cpp
+  engine/geometry_contacts.cpp
+  engine/pair_pass.cpp
+  engine/clump_integration.cpp
+  engine/effects_pass.cpp
+  engine/checkpoint.cpp
+  engine/pair_kernel.cpp
+  engine/pair_kernel_avx2.cpp
   scene_config.cpp
   bed_builder.cpp
   effects/registry.cpp
@@ -22,7 +28,7 @@ target_link_libraries(soilbin_dem PUBLIC soilbin_core Eigen3::Eigen OpenMP::Open
 target_compile_options(soilbin_dem PRIVATE -fno-math-errno)
 # The SIMD pair kernel: no contraction into FMA anywhere in it (bitwise equal to the
 # scalar contact law); the AVX2 copy is chosen at run time (__builtin_cpu_supports).
-set_source_files_properties(pair_kernel.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-Wno-psabi")
+set_source_files_properties(engine/pair_kernel.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-Wno-psabi")
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
-  set_source_files_properties(pair_kernel_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mno-fma;-ffp-contract=off;-Wno-psabi")
+  set_source_files_properties(engine/pair_kernel_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mno-fma;-ffp-contract=off;-Wno-psabi")
 endif()

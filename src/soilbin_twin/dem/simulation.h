@@ -20,19 +20,23 @@
 ///
 /// Hot loop (the base model with tangential damping and constant-torque or no rolling):
 /// touching pairs are compacted into chunks of structure-of-arrays buffers and evaluated
-/// four at a time by a SIMD copy of contactForce() (pair_kernel.h; AVX2 when the CPU has
-/// it), then added in list order. It performs the scalar law's IEEE operations in the same
-/// order (no FMA), so results equal the scalar path bit for bit (test dem_pair_kernel_test;
-/// the pinned golden hash). Spheres farther than r + skin from every plane and mesh at the
-/// last rebuild skip the geometry pass. Other options (normal dashpot, EPSD rolling) use
-/// the scalar loop.
+/// four at a time by the SIMD pair kernel (engine/pair_kernel.h; AVX2 when the CPU has it),
+/// then added in list order. The kernel instantiates the contact law's own templates
+/// (contact_law.h) for four lanes, so results equal the scalar path bit for bit (test
+/// dem_pair_kernel_test; the pinned golden hash). Spheres farther than r + skin from every
+/// plane and mesh at the last rebuild skip the geometry pass. Other options (normal
+/// dashpot, EPSD rolling) use the scalar loop.
 ///
 /// Integration: semi-implicit (symplectic) Euler, v += F/m dt then x += v dt, with forces
 /// evaluated from the state at the start of the step. Without effects, a step is one
 /// parallel region: each thread integrates the spheres of its rows that no other thread's
 /// accumulator covers right after their chunk (later rows read only partners j > i, so
-/// nothing reads them again in the step), the rest after a barrier; same results. Clumps: Euler's equations in the
-/// principal frame, orientation as a unit quaternion (Hamilton, body w.r.t. world).
+/// nothing reads them again in the step), the rest after a barrier; same results. Clumps:
+/// Euler's equations in the principal frame, orientation as a unit quaternion (Hamilton,
+/// body w.r.t. world).
+///
+/// Code: this file's class is the API and simulation.cpp the step sequence; the phases
+/// live in engine/ (src/soilbin_twin/dem/README.md lists the files in the order of a step).
 ///
 /// Frames: world z up; gravity from the config. Units SI.
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// The SIMD pair kernel (src/soilbin_twin/dem/pair_kernel.h) against the scalar contact law
+// The SIMD pair kernel (src/soilbin_twin/dem/engine/pair_kernel.h) against the scalar contact law
 // contactForce(): bit for bit, for the baseline build and (where the CPU has it) the AVX2
 // build, over random touching pairs with and without history, sticking and sliding, with
 // and without cohesion, coincident centres included.
@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "soilbin_twin/dem/contact_law.h"
-#include "soilbin_twin/dem/pair_kernel.h"
+#include "soilbin_twin/dem/engine/pair_kernel.h"
 
 namespace soilbin_twin::dem {
 namespace {

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // The pair kernel for the x86-64 baseline (SSE2) or any other target, and the dispatch.
 #define SOILBIN_PAIR_KERNEL_NAME pairKernelGeneric
-#include "soilbin_twin/dem/pair_kernel_impl.inc"
+#include "soilbin_twin/dem/engine/pair_kernel_body.inc"
 
 namespace soilbin_twin::dem::detail {
 

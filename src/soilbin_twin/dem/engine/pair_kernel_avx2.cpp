@@ -4,5 +4,5 @@
 // lanes per instruction: bitwise identical results.
 #if defined(__x86_64__) && defined(__GNUC__)
 #define SOILBIN_PAIR_KERNEL_NAME pairKernelAvx2
-#include "soilbin_twin/dem/pair_kernel_impl.inc"
+#include "soilbin_twin/dem/engine/pair_kernel_body.inc"
 #endif

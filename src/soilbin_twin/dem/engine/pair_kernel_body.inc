@@ -8,7 +8,7 @@
 
 #include <cstring>
 
-#include "soilbin_twin/dem/pair_kernel.h"
+#include "soilbin_twin/dem/engine/pair_kernel.h"
 
 namespace soilbin_twin::dem::detail {
 namespace {
