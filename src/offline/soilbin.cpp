@@ -231,7 +231,7 @@ soilbin_twin::dem::EffectSpec parseEffect(const std::string& text) {
       rest = comma == std::string::npos ? "" : rest.substr(comma + 1);
     }
   }
-  return soilbin_twin::twin::makeEffectSpec(name, params);
+  return soilbin_twin::dem::parseEffectSpec(name, params);
 }
 
 void printProgress(const std::string& scenario, const soilbin_twin::twin::TwinProgress& p) {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "soilbin_twin/dem/effects/registry.h"
@@ -42,11 +43,7 @@ std::vector<std::string> SensorConfig::validate() const {
 
 std::vector<std::unique_ptr<ContactEffect>> SceneConfig::makeEffects() const {
   std::vector<std::unique_ptr<ContactEffect>> out;
-  for (const auto& s : effects) {
-    auto e = makeContactEffect(s.type);
-    e->configure(s.values, materials);
-    out.push_back(std::move(e));
-  }
+  for (const auto& s : effects) out.push_back(makeContactEffect(s, materials));
   return out;
 }
 
@@ -130,18 +127,24 @@ void readDemSection(const ConfigNode& dem, const std::string& base_dir, SceneCon
   if (dem.has("effects")) {
     for (const auto& e : dem.children("effects")) {
       const std::string type = e.text("type");
-      std::unique_ptr<ContactEffect> eff;
-      try {
-        eff = makeContactEffect(type);
-      } catch (const std::invalid_argument& ex) {
-        throw e.error("type", ex.what());
+      std::map<std::string, double> params;
+      if (e.has("params")) {
+        const auto p = e.child("params");
+        for (const auto& key : p.keys()) {  // numbers here, names and ranges by parseEffectSpec()
+          const YAML::Node value = p.raw(key);
+          try {
+            params[key] = value.as<double>();
+          } catch (const YAML::Exception&) {
+            throw p.error(key, "= '" + (value.IsScalar() ? value.Scalar() : std::string("?")) + "' is not a number");
+          }
+        }
       }
-      EffectSpec spec{type, {}};
-      const bool hp = e.has("params");
-      for (const auto& p : eff->parameters())
-        spec.values[p.name] = hp ? e.child("params").number(p.name, p.default_value, p.range) : p.default_value;
-      eff->configure(spec.values, scene.materials);
-      scene.effects.push_back(spec);
+      try {
+        scene.effects.push_back(parseEffectSpec(type, params));
+      } catch (const EffectSpecError& ex) {
+        if (ex.key.empty()) throw e.error("type", ex.what());
+        throw e.child("params").error(ex.key, std::string("is refused: ") + ex.what());
+      }
     }
   }
 }

@@ -14,16 +14,11 @@
 
 #include "soilbin_twin/core/yaml_config.h"
 #include "soilbin_twin/dem/clump_template.h"
+#include "soilbin_twin/dem/effects/registry.h"
 #include "soilbin_twin/dem/materials.h"
 #include "soilbin_twin/dem/simulation.h"
 
 namespace soilbin_twin::dem {
-
-/// One enabled contact effect: registry type and its parameter values (defaults filled).
-struct EffectSpec {
-  std::string type;
-  EffectValues values;
-};
 
 /// Gravitational deposition of a bed into an open box with its corner at the origin.
 struct BedConfig {

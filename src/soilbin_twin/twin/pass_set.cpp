@@ -125,7 +125,7 @@ compare::TwinRunner demTwinRunner(const PassSetConfig& set, const core::PassReco
   return [=](const std::vector<compare::EnabledEffect>& effects, unsigned seed) {
     TwinModel model;
     model.bed_seed = seed;
-    for (const auto& e : effects) model.effects.push_back(makeEffectSpec(e.name, e.params));
+    for (const auto& e : effects) model.effects.push_back(dem::parseEffectSpec(e.name, e.params));
     const auto t0 = std::chrono::steady_clock::now();
     const auto run = replayPassSet(set, horizontal, vertical, model);
     if (progress) {

@@ -133,28 +133,6 @@ TrenchedBed loadTrenchedBed(const dem::SceneConfig& scene, const std::string& ca
 
 }  // namespace
 
-dem::EffectSpec makeEffectSpec(const std::string& type, const std::map<std::string, double>& params) {
-  const auto effect = dem::makeContactEffect(type);  // throws for an unknown type
-  dem::EffectSpec spec;
-  spec.type = type;
-  std::string known;
-  for (const auto& p : effect->parameters()) {
-    spec.values[p.name] = p.default_value;
-    known += (known.empty() ? "" : ", ") + p.name;
-  }
-  for (const auto& [key, value] : params) {
-    const auto parameters = effect->parameters();
-    const auto it = std::find_if(parameters.begin(), parameters.end(), [&](const dem::EffectParameter& p) { return p.name == key; });
-    if (it == parameters.end())
-      throw std::invalid_argument("effect " + type + ": unknown parameter '" + key + "' (parameters: " + known + ")");
-    if (!std::isfinite(value) || !it->range.contains(value))
-      throw std::invalid_argument("effect " + type + ": " + key + " = " + core::formatNumber(value) + " is outside " +
-                                  it->range.describe());
-    spec.values[key] = value;
-  }
-  return spec;
-}
-
 TwinReplay::TwinReplay(TwinConfig config, core::PassRecord measured, dem::SceneConfig scene, TwinModel model)
     : config_(std::move(config)), model_(std::move(model)), measured_(std::move(measured)), scene_(std::move(scene)) {
   if (model_.bed_seed) scene_.bed.seed = *model_.bed_seed;

@@ -4,7 +4,6 @@
 #include <Eigen/Geometry>
 
 #include <functional>
-#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -39,11 +38,6 @@ struct TwinModel {
   std::optional<uint64_t> bed_seed;
   std::optional<int> threads;  ///< OpenMP threads of the replay (default: the scene's)
 };
-
-/// An EffectSpec for a registered effect: its defaults, then `params` (unit-suffixed keys),
-/// each checked against the effect's parameters(). Throws std::invalid_argument naming the
-/// effect, key, value and allowed range.
-dem::EffectSpec makeEffectSpec(const std::string& type, const std::map<std::string, double>& params);
 
 /// Replays a measured pass in DEM: the tool follows the measured cart position profile
 /// (not a nominal speed) through the settled bed of the scenario's scene; the result is a

@@ -5,7 +5,7 @@
 // and slide too easily, which a shape model (clumps) or rolling friction only partly fixes.
 // A surrogate of the extra shear resistance: a sliding force F_t = -dmu K1 delta t between
 // touching particles, t = v_t / |v_t| the direction of tangential slip, K1 delta the elastic
-// normal force of the hysteretic spring (K1 = 5 R* min(Y_i, Y_j), PHYSICS.md 1.1), dmu the
+// normal force of the hysteretic spring (K1 = 5 R* min(Y_i, Y_j), docs/PHYSICS.md §1.1), dmu the
 // added coefficient (a kinetic friction on top of the pair table's tangential spring).
 // Signature: more shear strength inside the soil — higher HP, sweep and VP resistance and a
 // sensor dragged further — but nothing at the tool faces. dmu = 0 is the baseline.
@@ -22,17 +22,17 @@ class ParticleInterlockingEffect : public ContactEffect {
   }
   void configure(const EffectValues& v, const MaterialTable& materials) override {
     dmu_ = v.at("friction_increase");
-    yield_pa_ = yieldStrengths(materials);
+    k1_ = PairK1Table(materials);
   }
   void accumulate(const ContactBatch& b, Eigen::Vector3d* force) const override {
     if (dmu_ == 0.0) return;
     for (size_t c = 0; c < b.size; ++c)
-      if (!b.geometry[c]) force[c] += kineticFriction(b, c, dmu_, yield_pa_);  // particle pairs only
+      if (!b.geometry[c]) force[c] += kineticFriction(b, c, dmu_, k1_);  // particle pairs only
   }
 
  private:
   double dmu_ = 0.0;
-  std::vector<double> yield_pa_;  // per material index [Pa]
+  PairK1Table k1_;
 };
 
 }  // namespace

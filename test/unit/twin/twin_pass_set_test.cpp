@@ -79,13 +79,13 @@ TEST(PassSet, ToolsThatDoNotFitTheBedAreRefused) {
 }
 
 TEST(EffectSpec, DefaultsFilledAndBadInputNamed) {
-  const auto s = makeEffectSpec("depth_compaction", {{"cohesion_gradient_j_per_m4", 2e6}});
+  const auto s = dem::parseEffectSpec("depth_compaction", {{"cohesion_gradient_j_per_m4", 2e6}});
   EXPECT_DOUBLE_EQ(s.values.at("cohesion_gradient_j_per_m4"), 2e6);
   EXPECT_DOUBLE_EQ(s.values.at("reference_height_m"), 0.0);  // default filled in
-  EXPECT_NE(messageOf([] { makeEffectSpec("moisture", {}); }).find("registered: soil_tool_adhesion"), std::string::npos);
-  EXPECT_NE(messageOf([] { makeEffectSpec("capillary_cohesion", {{"tension", 1.0}}); }).find("surface_tension_n_per_m"),
+  EXPECT_NE(messageOf([] { dem::parseEffectSpec("moisture", {}); }).find("registered: soil_tool_adhesion"), std::string::npos);
+  EXPECT_NE(messageOf([] { dem::parseEffectSpec("capillary_cohesion", {{"tension", 1.0}}); }).find("surface_tension_n_per_m"),
             std::string::npos);
-  const std::string range = messageOf([] { makeEffectSpec("soil_tool_friction", {{"friction_increase", -0.1}}); });
+  const std::string range = messageOf([] { dem::parseEffectSpec("soil_tool_friction", {{"friction_increase", -0.1}}); });
   EXPECT_NE(range.find("friction_increase = -0.1"), std::string::npos) << range;
   EXPECT_NE(range.find("[0, 2]"), std::string::npos) << range;
 }

@@ -31,6 +31,7 @@
 #include <vector>
 
 #include "soilbin_twin/core/yaml_config.h"
+#include "soilbin_twin/dem/contact_law.h"
 #include "soilbin_twin/dem/materials.h"
 
 namespace soilbin_twin::dem {
@@ -71,29 +72,30 @@ class ContactEffect {
   virtual void accumulate(const ContactBatch& batch, Eigen::Vector3d* force) const = 0;
 };
 
-/// Yield strength Y of every material, by material index [Pa] (+inf where not given).
-inline std::vector<double> yieldStrengths(const MaterialTable& materials) {
-  std::vector<double> y;
-  for (int m = 0; m < materials.size(); ++m) y.push_back(materials.material(m).yield_strength_pa);
-  return y;
-}
+/// K1 / R* = k1PerRadius() (contact_law.h, the one place the formula is written) of every
+/// material pair, for effects loaded by the hysteretic spring's elastic normal force K1 delta.
+struct PairK1Table {
+  int materials = 0;
+  std::vector<double> k1_per_radius;  ///< [Pa] by material_i * materials + material_j; +inf: no yield strength
+  PairK1Table() = default;
+  explicit PairK1Table(const MaterialTable& table) : materials(table.size()) {
+    for (int a = 0; a < materials; ++a)
+      for (int b = 0; b < materials; ++b) k1_per_radius.push_back(k1PerRadius(table.material(a), table.material(b)));
+  }
+  double at(int a, int b) const { return k1_per_radius[static_cast<size_t>(a) * materials + b]; }
+};
 
 /// Kinetic friction of coefficient `mu` against the tangential slip of contact c, loaded by
 /// the hysteretic spring's elastic normal force K1 delta, K1 = 5 R* min(Y_i, Y_j)
-/// (PHYSICS.md 1.1; `yield_pa` from yieldStrengths()): F = -mu K1 delta v_t / |v_t|.
+/// (docs/PHYSICS.md §1.1; `k1` from PairK1Table): F = -mu K1 delta v_t / |v_t|.
 /// Zero without slip or where neither material has a yield strength.
-inline Eigen::Vector3d kineticFriction(const ContactBatch& b, size_t c, double mu, const std::vector<double>& yield_pa) {
+inline Eigen::Vector3d kineticFriction(const ContactBatch& b, size_t c, double mu, const PairK1Table& k1) {
   const Eigen::Vector3d& n = b.normal[c];
   const Eigen::Vector3d v_t = b.v_rel[c] - b.v_rel[c].dot(n) * n;
   const double speed = v_t.norm();
-  const double y = std::min(yield_pa[b.material_i[c]], yield_pa[b.material_j[c]]);
-  if (speed < 1e-9 || !std::isfinite(y) || b.overlap[c] <= 0.0) return Eigen::Vector3d::Zero();
-  return (-mu * 5.0 * b.r_star[c] * y * b.overlap[c] / speed) * v_t;
+  const double k1_per_radius = k1.at(b.material_i[c], b.material_j[c]);
+  if (speed < 1e-9 || !std::isfinite(k1_per_radius) || b.overlap[c] <= 0.0) return Eigen::Vector3d::Zero();
+  return (-mu * k1_per_radius * b.r_star[c] * b.overlap[c] / speed) * v_t;
 }
-
-/// Reads `params` (may be absent) of an effect's YAML entry against its parameters(),
-/// fills defaults and calls configure(). Throws core::ConfigError on bad or unknown keys.
-void configureEffect(ContactEffect& effect, const core::ConfigNode& entry,
-                     const MaterialTable& materials);
 
 }  // namespace soilbin_twin::dem

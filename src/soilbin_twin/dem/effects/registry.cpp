@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "soilbin_twin/dem/effects/registry.h"
 
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 namespace soilbin_twin::dem {
@@ -45,15 +47,38 @@ std::unique_ptr<ContactEffect> makeContactEffect(const std::string& type) {
   throw std::invalid_argument("unknown contact effect type '" + type + "' (registered: " + known + ")");
 }
 
-void configureEffect(ContactEffect& effect, const core::ConfigNode& entry,
-                     const MaterialTable& materials) {
-  EffectValues values;
-  const bool has_params = entry.has("params");
-  for (const auto& p : effect.parameters()) {
-    values[p.name] = has_params ? entry.child("params").number(p.name, p.default_value, p.range)
-                                : p.default_value;
+EffectSpec parseEffectSpec(const std::string& type, const std::map<std::string, double>& params) {
+  std::unique_ptr<ContactEffect> effect;
+  try {
+    effect = makeContactEffect(type);
+  } catch (const std::invalid_argument& e) {
+    throw EffectSpecError(e.what(), "");
   }
-  effect.configure(values, materials);
+  const auto parameters = effect->parameters();
+  EffectSpec spec;
+  spec.type = type;
+  std::string known;
+  for (const auto& p : parameters) {
+    spec.values[p.name] = p.default_value;
+    known += (known.empty() ? "" : ", ") + p.name;
+  }
+  for (const auto& [key, value] : params) {
+    const auto it = std::find_if(parameters.begin(), parameters.end(), [&](const EffectParameter& p) { return p.name == key; });
+    if (it == parameters.end())
+      throw EffectSpecError("effect " + type + ": unknown parameter '" + key + "' (parameters: " + known + ")", key);
+    if (!std::isfinite(value) || !it->range.contains(value))
+      throw EffectSpecError("effect " + type + ": " + key + " = " + core::formatNumber(value) + " is outside " +
+                                it->range.describe(),
+                            key);
+    spec.values[key] = value;
+  }
+  return spec;
+}
+
+std::unique_ptr<ContactEffect> makeContactEffect(const EffectSpec& spec, const MaterialTable& materials) {
+  auto effect = makeContactEffect(spec.type);
+  effect->configure(spec.values, materials);
+  return effect;
 }
 
 }  // namespace soilbin_twin::dem

@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 
+#include <map>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -27,6 +29,29 @@ bool registerContactEffect(const EffectRegistration& registration);
 /// New instance of a registered effect; throws std::invalid_argument listing the known
 /// types if `type` is not registered.
 std::unique_ptr<ContactEffect> makeContactEffect(const std::string& type);
+
+/// One enabled contact effect: registry type and its parameter values (defaults filled).
+struct EffectSpec {
+  std::string type;
+  EffectValues values;
+};
+
+/// Refusal of parseEffectSpec(): the message names the effect, the key, the value and what
+/// is allowed; `key` is the refused parameter (empty when the type is unknown).
+class EffectSpecError : public std::invalid_argument {
+ public:
+  EffectSpecError(const std::string& what, std::string key) : std::invalid_argument(what), key(std::move(key)) {}
+  std::string key;
+};
+
+/// The one reader of an effect's parameters (scene files, the twin's model versions, the
+/// command line): `type` must be registered; every key of `params` must be one of its
+/// parameters() (unit-suffixed names) and lie in its range; the others get their defaults.
+/// Throws EffectSpecError.
+EffectSpec parseEffectSpec(const std::string& type, const std::map<std::string, double>& params);
+
+/// A new instance of the spec's effect, configured with its values and the material table.
+std::unique_ptr<ContactEffect> makeContactEffect(const EffectSpec& spec, const MaterialTable& materials);
 
 // Factories, one per effect file.
 std::unique_ptr<ContactEffect> makeSoilToolAdhesionEffect();

@@ -21,17 +21,17 @@ class SoilToolFrictionEffect : public ContactEffect {
   }
   void configure(const EffectValues& v, const MaterialTable& materials) override {
     dmu_ = v.at("friction_increase");
-    yield_pa_ = yieldStrengths(materials);
+    k1_ = PairK1Table(materials);
   }
   void accumulate(const ContactBatch& b, Eigen::Vector3d* force) const override {
     if (dmu_ == 0.0) return;
     for (size_t c = 0; c < b.size; ++c)
-      if (b.geometry[c]) force[c] += kineticFriction(b, c, dmu_, yield_pa_);
+      if (b.geometry[c]) force[c] += kineticFriction(b, c, dmu_, k1_);
   }
 
  private:
   double dmu_ = 0.0;
-  std::vector<double> yield_pa_;  // per material index [Pa]
+  PairK1Table k1_;
 };
 
 }  // namespace
