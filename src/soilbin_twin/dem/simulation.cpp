@@ -160,15 +160,8 @@ void Simulation::Impl::checkFlags(const char* phase, std::vector<Flag>& raised) 
 void Simulation::Impl::oneStep() {
   updateMeshes();
   if (needRebuild()) rebuild();
-  if (effects.empty()) {
-    forcesAndIntegration();
-    checkFlags("contact forces", flags);
-  } else {
-    pairForces();  // pair and geometry contacts in one pass over the spheres
-    checkFlags("contact forces", flags);
-    applyEffects();
-    integrate();
-  }
+  forcesAndIntegration();  // pair and geometry contacts, effects, integration
+  checkFlags("contact forces", flags);
   reduceMeshForces();
   time += dt;
   ++steps;
@@ -198,6 +191,7 @@ Simulation::Simulation(MaterialTable materials, SimulationConfig config,
   impl_->acc.resize(impl_->threads);
   impl_->flags.resize(impl_->threads);
   impl_->iflags.resize(impl_->threads);
+  impl_->useEffects();
 }
 
 Simulation::~Simulation() = default;
@@ -425,6 +419,7 @@ double Simulation::bytesPerSphere() const {
   for (const auto& a : I.acc) s += b(a);
   for (const auto& c : I.chunks) s += static_cast<double>(c.bytes());
   for (const auto& c : I.row_sums) s += b(c);
+  for (const auto& e : I.effect_batches) s += static_cast<double>(e.bytes());
   return s / I.n();
 }
 

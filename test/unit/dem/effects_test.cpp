@@ -4,6 +4,8 @@
 // contact when switched on; with no effect enabled the result is exactly the base model.
 #include <gtest/gtest.h>
 
+#include <random>
+
 #include "dem_test_util.h"
 #include "soilbin_twin/dem/effects/registry.h"
 #include "soilbin_twin/dem/scene_config.h"
@@ -37,24 +39,110 @@ TEST(EffectRegistry, KnownTypesAndUnknownRejected) {
   EXPECT_THROW(makeContactEffect("no_such_effect"), std::invalid_argument);
 }
 
+// Contact 0 between two particles, contact 1 between a particle and a tool.
+struct TwoContacts {
+  int32_t part[2] = {0, 1}, mi[2] = {0, 0}, mj[2] = {0, 1};
+  uint8_t g[2] = {0, 1};
+  Eigen::Vector3d n[2] = {Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitX()};
+  double ov[2] = {0.0, 0.0}, rs[2] = {0.0035, 0.007};
+  Eigen::Vector3d pt[2] = {Eigen::Vector3d(0, 0, 0.1), Eigen::Vector3d(0, 0, 0.2)};
+  Eigen::Vector3d vr[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  Eigen::Vector3d f[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  void run(const ContactEffect& e) { e.accumulate(ContactBatch{2, part, mi, mj, g, n, ov, rs, pt, vr}, f); }
+};
+
 TEST(EffectRegistry, EveryEffectZeroWithoutOverlapAndFinite) {
   for (const auto& r : contactEffectRegistry()) {
     auto e = makeContactEffect(r.type);
     e->configure(nonDefault(*e), paperTable());
-    int32_t part[2] = {0, 1}, mi[2] = {0, 0}, mj[2] = {0, 1};
-    uint8_t g[2] = {0, 1};
-    Eigen::Vector3d n[2] = {Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitX()};
-    double ov[2] = {0.0, 0.0}, rs[2] = {0.0035, 0.007};
-    Eigen::Vector3d pt[2] = {Eigen::Vector3d(0, 0, 0.1), Eigen::Vector3d(0, 0, 0.2)};
-    Eigen::Vector3d vr[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
-    ContactBatch b{2, part, mi, mj, g, n, ov, rs, pt, vr};
-    Eigen::Vector3d f[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
-    e->accumulate(b, f);
-    EXPECT_EQ(f[0].norm(), 0.0) << r.type;
-    EXPECT_EQ(f[1].norm(), 0.0) << r.type;
-    ov[0] = ov[1] = 1e-4;
-    e->accumulate(b, f);
-    EXPECT_TRUE(f[0].allFinite() && f[1].allFinite()) << r.type;
+    TwoContacts t;
+    t.run(*e);
+    EXPECT_EQ(t.f[0].norm(), 0.0) << r.type;
+    EXPECT_EQ(t.f[1].norm(), 0.0) << r.type;
+    t.ov[0] = t.ov[1] = 1e-4;
+    t.run(*e);
+    EXPECT_TRUE(t.f[0].allFinite() && t.f[1].allFinite()) << r.type;
+  }
+}
+
+TEST(EffectRegistry, EveryEffectAddsNothingOutsideItsContacts) {
+  // contacts() tells the engine which batches to skip: the effect must add nothing there
+  for (const auto& r : contactEffectRegistry()) {
+    auto e = makeContactEffect(r.type);
+    e->configure(nonDefault(*e), paperTable());
+    TwoContacts t;
+    t.ov[0] = t.ov[1] = 1e-4;
+    t.vr[0] = Eigen::Vector3d(0.1, 0.2, -0.3);
+    t.vr[1] = Eigen::Vector3d(0.3, -0.1, 0.2);
+    t.run(*e);
+    if (e->contacts() == EffectContacts::kGeometry) {
+      EXPECT_EQ(t.f[0].norm(), 0.0) << r.type << " acts on a particle pair";
+    }
+    if (e->contacts() == EffectContacts::kParticlePairs) {
+      EXPECT_EQ(t.f[1].norm(), 0.0) << r.type << " acts on geometry";
+    }
+    EXPECT_GT(t.f[0].norm() + t.f[1].norm(), 0.0) << r.type << " acts on nothing";
+  }
+}
+
+// A free cluster of touching spheres (no walls, no gravity) with pair effects on, at 1 or
+// 2 threads: the effects run inside the threaded pair pass, chunk by chunk.
+struct ClusterRun {
+  std::vector<Eigen::Vector3d> x;  // by particle id
+  double momentum_error;
+  uint64_t hash;
+};
+ClusterRun runCluster(int threads, bool with_effects, RollingModel rolling = RollingModel::kConstantTorque) {
+  SimulationConfig cfg = noGravity(2e-6);
+  cfg.threads = threads;
+  cfg.model.rolling_model = rolling;  // kEpsd: the scalar pair loop instead of the pair kernel
+  cfg.initial_overlap_tolerance_m = 2e-5;
+  std::vector<std::unique_ptr<ContactEffect>> effects;
+  if (with_effects) {
+    effects.push_back(makeContactEffect(parseEffectSpec("capillary_cohesion", {{"surface_tension_n_per_m", 5.0}}), paperTable()));
+    effects.push_back(makeContactEffect(parseEffectSpec("rate_dependent_damping", {{"viscosity_pa_s", 50.0}}), paperTable()));
+  }
+  Simulation sim(paperTable(), cfg, std::move(effects));
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const double r = 0.004, spacing = 2 * r - 1e-5;
+  for (int iz = 0; iz < 8; ++iz)
+    for (int iy = 0; iy < 8; ++iy)
+      for (int ix = 0; ix < 8; ++ix)
+        sim.addSphere(Eigen::Vector3d(ix, iy, iz) * spacing, r, 0, Eigen::Vector3d(u(rng), u(rng), u(rng)) * 0.05,
+                      Eigen::Vector3d(u(rng), u(rng), u(rng)) * 5.0);
+  auto momentum = [&]() -> Eigen::Vector3d {
+    Eigen::Vector3d p = Eigen::Vector3d::Zero();
+    for (const auto& v : sim.velocities()) p += v;
+    return sphereMass(2900, r) * p;
+  };
+  const Eigen::Vector3d p0 = momentum();
+  sim.step(100);
+  ClusterRun out;
+  out.momentum_error = (momentum() - p0).norm();
+  out.hash = sim.stateHash();
+  for (int id = 0; id < sim.sphereCount(); ++id) out.x.push_back(sim.positions()[sim.indexOfId(id)]);
+  return out;
+}
+
+double maxDistance(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b) {
+  double d = 0.0;
+  for (size_t i = 0; i < a.size(); ++i) d = std::max(d, (a[i] - b[i]).norm());
+  return d;
+}
+
+TEST(EffectsPass, ThreadedPassKeepsNewtonsThirdLawAndAgreesAcrossThreadCounts) {
+  for (RollingModel rolling : {RollingModel::kConstantTorque, RollingModel::kEpsd}) {
+    const ClusterRun off = runCluster(2, false, rolling);
+    const ClusterRun one = runCluster(1, true, rolling), two = runCluster(2, true, rolling);
+    const ClusterRun again = runCluster(2, true, rolling);
+    EXPECT_LT(off.momentum_error, 1e-15);
+    EXPECT_LT(one.momentum_error, 1e-15);
+    EXPECT_LT(two.momentum_error, 1e-15);
+    EXPECT_EQ(two.hash, again.hash);  // bitwise for a given thread count
+    // the effects move the spheres by micrometres; 1 and 2 threads differ only by rounding
+    EXPECT_GT(maxDistance(two.x, off.x), 1e-7);
+    EXPECT_LT(maxDistance(one.x, two.x), 1e-13);
   }
 }
 

@@ -24,6 +24,7 @@ class ParticleInterlockingEffect : public ContactEffect {
     dmu_ = v.at("friction_increase");
     k1_ = PairK1Table(materials);
   }
+  EffectContacts contacts() const override { return EffectContacts::kParticlePairs; }
   void accumulate(const ContactBatch& b, Eigen::Vector3d* force) const override {
     if (dmu_ == 0.0) return;
     for (size_t c = 0; c < b.size; ++c)

@@ -32,6 +32,7 @@ class CapillaryCohesionEffect : public ContactEffect {
     constexpr double kDegToRad = 0.017453292519943295;
     force_per_radius_n_per_m_ = kTwoPi * v.at("surface_tension_n_per_m") * std::cos(kDegToRad * v.at("contact_angle_deg"));
   }
+  EffectContacts contacts() const override { return EffectContacts::kParticlePairs; }
   void accumulate(const ContactBatch& b, Eigen::Vector3d* force) const override {
     for (size_t c = 0; c < b.size; ++c) {
       if (b.geometry[c] || b.overlap[c] <= 0.0) continue;

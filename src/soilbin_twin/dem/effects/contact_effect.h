@@ -3,22 +3,29 @@
 /// \file
 /// Extension point for physical effects that add a force to contacts.
 ///
-/// How to add an effect (one file plus one registry row, STYLE.md 6):
+/// How to add an effect (one file plus one registry row, docs/STYLE.md §6):
 ///  1. Write `src/soilbin_twin/dem/effects/<name>_effect.cpp` with a class derived from
 ///     ContactEffect. Its comment states the formula and its source. `parameters()` lists
 ///     every parameter with unit, range and default; `configure()` receives validated values
-///     once before the run; `accumulate()` is called once per time step with *all* touching
-///     contacts of the step as one batch (structure of arrays), so the virtual call stays out
-///     of the inner loop, and adds its force on particle i for each contact.
+///     once before the run; `accumulate()` receives touching contacts as a batch (structure
+///     of arrays), so the virtual call stays out of the inner loop, and adds its force on
+///     particle i for each contact; `contacts()` says which contacts it acts on.
 ///  2. Add `{"<name>", &make<Name>Effect, "<one-line summary>"},` to the table in
 ///     `effects/registry.cpp` and declare the factory in `effects/registry.h`.
 ///  3. Users enable it in YAML: `dem.effects: [{type: <name>, params: {key: value}}]`;
 ///     keys are checked against parameters() (unit suffix, range, unknown keys refused).
-/// The engine builds a batch only when at least one effect is enabled: with no effects the
-/// hot loop does no extra work at all. The engine applies each returned force at the
-/// contact point (force on i, the opposite on j or on the tool body), so Newton's third law
-/// holds by construction; test/unit/dem/effects_test.cpp checks every registered effect
-/// for finiteness, zero force without overlap and that it changes a contact.
+///
+/// How the engine calls it: inside its threaded pair and geometry passes, one batch per
+/// chunk of contacts (a few hundred), from every thread at once. So accumulate() must be
+/// safe to call concurrently (it is const: keep no mutable state) and the force of contact
+/// c may depend only on contact c (and the configuration), never on the batch it came in.
+/// Every touching contact of a step is in exactly one batch; particle pairs and geometry
+/// contacts come in separate batches, and an effect is only given the kind that contacts()
+/// names. With no effect enabled the passes do no extra work at all. The engine applies
+/// each returned force at the contact point (force on i, the opposite on j or on the tool
+/// body), so Newton's third law holds by construction; test/unit/dem/effects_test.cpp
+/// checks every registered effect for finiteness, zero force without overlap and that it
+/// changes a contact.
 
 #include <Eigen/Core>
 
@@ -46,7 +53,8 @@ struct EffectParameter {
 
 using EffectValues = std::map<std::string, double>;
 
-/// All touching contacts of one time step, structure of arrays. Index c in [0, size).
+/// Touching contacts of one time step (a part of them: see the file comment), structure of
+/// arrays. Index c in [0, size).
 struct ContactBatch {
   size_t size = 0;
   const int32_t* particle = nullptr;    ///< storage index of particle i
@@ -60,6 +68,9 @@ struct ContactBatch {
   const Eigen::Vector3d* v_rel = nullptr;   ///< contact-point velocity of i minus j [m/s]
 };
 
+/// Which contacts an effect acts on (ContactEffect::contacts()).
+enum class EffectContacts { kParticlePairs, kGeometry, kAll };
+
 /// A force term added to the base contact law (see the file comment).
 class ContactEffect {
  public:
@@ -68,8 +79,12 @@ class ContactEffect {
   virtual std::vector<EffectParameter> parameters() const = 0;
   /// Called once with every parameter present (defaults filled in, ranges checked).
   virtual void configure(const EffectValues& values, const MaterialTable& materials) = 0;
-  /// Adds the effect's force on particle i of each contact to `force[c]` [N].
+  /// Adds the effect's force on particle i of each contact to `force[c]` [N]. Thread-safe;
+  /// contact c's force depends on contact c only (file comment).
   virtual void accumulate(const ContactBatch& batch, Eigen::Vector3d* force) const = 0;
+  /// The contacts it acts on: the engine gives it no batch of the other kind (it would add
+  /// nothing there).
+  virtual EffectContacts contacts() const { return EffectContacts::kAll; }
 };
 
 /// K1 / R* = k1PerRadius() (contact_law.h, the one place the formula is written) of every

@@ -32,6 +32,7 @@ class DepthCompactionEffect : public ContactEffect {
     gradient_ = v.at("cohesion_gradient_j_per_m4");
     z_ref_ = v.at("reference_height_m");
   }
+  EffectContacts contacts() const override { return EffectContacts::kParticlePairs; }
   void accumulate(const ContactBatch& b, Eigen::Vector3d* force) const override {
     constexpr double kFourPi = 12.566370614359172;
     for (size_t c = 0; c < b.size; ++c) {

@@ -22,6 +22,7 @@ class SoilToolAdhesionEffect : public ContactEffect {
   void configure(const EffectValues& v, const MaterialTable&) override {
     k_a_ = v.at("energy_density_j_per_m3");
   }
+  EffectContacts contacts() const override { return EffectContacts::kGeometry; }
   void accumulate(const ContactBatch& b, Eigen::Vector3d* force) const override {
     constexpr double kTwoPi = 6.283185307179586;
     for (size_t c = 0; c < b.size; ++c) {

@@ -23,6 +23,7 @@ class SoilToolFrictionEffect : public ContactEffect {
     dmu_ = v.at("friction_increase");
     k1_ = PairK1Table(materials);
   }
+  EffectContacts contacts() const override { return EffectContacts::kGeometry; }
   void accumulate(const ContactBatch& b, Eigen::Vector3d* force) const override {
     if (dmu_ == 0.0) return;
     for (size_t c = 0; c < b.size; ++c)

@@ -51,17 +51,31 @@ struct Acc {
 struct PairChunk {
   int cap = 0;
   std::vector<double> in, out;
+  std::vector<double> contact;  // the kernel's KernelContactOut fields, for the contact effects
   std::vector<int32_t> ci, cj, ck, cpair;  // i, j, list entry, material-pair index
-  void reserve(int capacity) {
+  void reserve(int capacity, bool contact_out) {
     cap = (capacity + 3) & ~3;
     in.assign(static_cast<size_t>(detail::kInFields) * cap, 0.0);
     out.assign(static_cast<size_t>(detail::kOutFields) * cap, 0.0);
+    contact.assign(contact_out ? static_cast<size_t>(detail::kContactOutFields) * cap : 0, 0.0);
     ci.assign(cap, 0); cj.assign(cap, 0); ck.assign(cap, 0); cpair.assign(cap, 0);
   }
   size_t bytes() const {
-    return (in.capacity() + out.capacity()) * sizeof(double) +
+    return (in.capacity() + out.capacity() + contact.capacity()) * sizeof(double) +
            (ci.capacity() + cj.capacity() + ck.capacity() + cpair.capacity()) * sizeof(int32_t);
   }
+};
+
+/// One thread's buffers of a ContactBatch (effects_pass.cpp): sized once for the largest
+/// batch, then reused, so the effects allocate nothing per step.
+struct EffectBatch {
+  std::vector<int32_t> particle, partner, material_i, material_j;  // partner: j, or the geometry record
+  std::vector<uint8_t> geometry;
+  std::vector<Eigen::Vector3d> normal, point, v_rel, force;
+  std::vector<double> overlap, r_star;
+  void ensure(size_t n);  // room for n contacts
+  ContactBatch view(size_t n) const;
+  size_t bytes() const;
 };
 
 /// Sums of one neighbour-list row over its own touching entries (pair kernel path).
@@ -186,6 +200,7 @@ struct Simulation::Impl {
   MaterialTable materials;
   SimulationConfig cfg;
   std::vector<std::unique_ptr<ContactEffect>> effects;
+  bool pair_effects = false, geometry_effects = false;  // some effect acts on particle pairs / on geometry
   int threads = 1;       // OpenMP team size
   int history_size = 4;  // doubles per contact (contactHistorySize())
 
@@ -244,6 +259,7 @@ struct Simulation::Impl {
   std::vector<Flag> iflags;  // the integration's
   std::vector<engine::PairChunk> chunks;                   // SIMD pair path
   std::vector<std::vector<engine::ChunkRowSum>> row_sums;  // a chunk's row sums
+  std::vector<engine::EffectBatch> effect_batches;         // contact effects
   // list entries (~500 contacts) per kernel call: the chunk buffers stay in L2
   // (bench/dem/README.md has the measurements)
   static constexpr int kChunkTarget = 1024;
@@ -313,15 +329,13 @@ struct Simulation::Impl {
   // ---- engine/pair_pass.cpp: pair pass and (fused) integration -------------------------
   void pairSetup();
   void entryConstants();
-  void pairForces();
-  bool pairPhase(int64_t& touching, int64_t& geo_count, double* md2 = nullptr);
+  bool pairPhase(int64_t& touching, int64_t& geo_count, double* md2);
   void pairBlockSimd(int b, int e, int tid, Acc* A, Flag& fl, std::vector<GeoRecord>& rec, GeoScratch& scratch,
                      int64_t& touching, int64_t& geo_count, OnTheFlyIntegration* otf);
   template <int kCap>
   void pairBlockSimdT(int b, int e, int tid, Acc* A, Flag& fl, std::vector<GeoRecord>& rec, GeoScratch& scratch,
                       int64_t& touching, int64_t& geo_count, OnTheFlyIntegration* otf);
   void forcesAndIntegration();
-  void integrate();
   IntegrationInputs integrationInputs() const;
   void integrateRange(int i0, int i1, const IntegrationInputs& in, Flag& fl, double& md2);
   void integratePhase(double& md2);
@@ -330,8 +344,14 @@ struct Simulation::Impl {
   // ---- engine/clump_integration.cpp ----------------------------------------------------
   void integrateClumps(double& md2);
 
-  // ---- engine/effects_pass.cpp ---------------------------------------------------------
-  void applyEffects();
+  // ---- engine/effects_pass.cpp: contact effects inside the pair pass ------------------
+  void useEffects();  // at construction: which contacts the effects act on
+  // the effects' forces on the kernel chunk's n touching pairs, into the thread's accumulator
+  void pairChunkEffects(const engine::PairChunk& ch, int n, size_t stride, Acc* A, engine::EffectBatch& eb);
+  // the same for the scalar pair loop's contacts collected in eb (n of them)
+  void pairBatchEffects(size_t n, Acc* A, engine::EffectBatch& eb);
+  // the effects' forces on the geometry contacts rec[from, end)
+  void geometryEffects(std::vector<GeoRecord>& rec, size_t from, engine::EffectBatch& eb);
 };
 
 }  // namespace soilbin_twin::dem

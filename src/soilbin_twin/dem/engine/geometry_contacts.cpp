@@ -93,7 +93,7 @@ void Simulation::Impl::findGeometryCandidates() {
 // mesh contact records. Returns the number of geometry contacts.
 int64_t Simulation::Impl::geometryOf(int i, Flag& fl, std::vector<GeoRecord>& rec, GeoScratch& sc) {
   const auto& opt = cfg.model;
-  const bool record_planes = !effects.empty();
+  const bool record_planes = geometry_effects;
   GeoCandidate* cand = sc.cand;
   int32_t* covered = sc.covered;
   int64_t* new_key = sc.new_key;

@@ -260,8 +260,8 @@ void Simulation::Impl::makePartition(int T) {
     int hi = e;
     for (int i = b; i < e; ++i)
       if (nb_start[i + 1] > nb_start[i]) hi = std::max(hi, nb_j[nb_start[i + 1] - 1] + 1);  // rows are sorted
-    acc_lo[t] = effects.empty() ? b : 0;  // effects add into acc[0] anywhere
-    acc_hi[t] = effects.empty() ? hi : N;
+    acc_lo[t] = b;
+    acc_hi[t] = hi;
   }
 }
 

@@ -17,18 +17,9 @@ namespace soilbin_twin::dem {
 
 using namespace engine;
 
-// Pair and geometry contacts: pairSetup() before the threads start, pairPhase() by
-// every thread of the team, the counters after. The steps without effects run the pair
-// phase and the integration in one parallel region (forcesAndIntegration()).
-void Simulation::Impl::pairForces() {
-  pairSetup();
-  int64_t touching = 0, geo_count = 0;
-#pragma omp parallel num_threads(threads) reduction(+ : touching, geo_count)
-  pairPhase(touching, geo_count);
-  stats.touching_pairs = touching;
-  stats.geometry_contacts = geo_count;
-}
-
+// Pair and geometry contacts, effects included: pairSetup() before the threads start,
+// pairPhase() by every thread of the team, then the integration, in one parallel region
+// (forcesAndIntegration()).
 void Simulation::Impl::pairSetup() {  // shared inputs of the pair phase
   const int N = n();
   for (auto& a : acc) a.resize(N);
@@ -63,11 +54,11 @@ void Simulation::Impl::entryConstants() {
   }
 }
 
-// One thread's share of the pair phase (inside a parallel region; needs geometryOf,
-// below, for the wall and mesh contacts). Callers that read the accumulators of other
-// threads next put a barrier after it. With md2 (forcesAndIntegration()), the SIMD path
-// also integrates the spheres of its rows that no other thread's accumulator covers,
-// chunk by chunk while their data are in cache, and returns true: the rest are left to
+// One thread's share of the pair phase (inside a parallel region; needs geometryOf()
+// for the wall and mesh contacts and the effects pass). Callers that read the
+// accumulators of other threads next put a barrier after it. The SIMD path also
+// integrates the spheres of its rows that no other thread's accumulator covers, chunk by
+// chunk while their data are in cache, and returns true: the rest are left to
 // integrateDeferred() after the barrier.
 bool Simulation::Impl::pairPhase(int64_t& touching, int64_t& geo_count, double* md2) {
   const int N = n();
@@ -86,16 +77,23 @@ bool Simulation::Impl::pairPhase(int64_t& touching, int64_t& geo_count, double* 
     std::fill(A + acc_lo[tid], A + acc_hi[tid], Acc{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0.0});
     if (simd_pairs) {
       OnTheFlyIntegration otf;
-      if (md2) {
-        otf.in = integrationInputs();
-        otf.from = deferredEnd(tid);
-        otf.fl = &iflags[tid];
-        otf.md2 = md2;
-      }
-      pairBlockSimd(part[tid], part[tid + 1], tid, A, fl, rec, scratch, touching, geo_count, md2 ? &otf : nullptr);
-      return md2 != nullptr;
-    } else
-#pragma omp for schedule(static)
+      otf.in = integrationInputs();
+      otf.from = deferredEnd(tid);
+      otf.fl = &iflags[tid];
+      otf.md2 = md2;
+      pairBlockSimd(part[tid], part[tid + 1], tid, A, fl, rec, scratch, touching, geo_count, &otf);
+      return true;
+    }
+    // the effects' batches: this thread's touching pairs (eb) and geometry records since geo_from
+    engine::EffectBatch* eb = effects.empty() ? nullptr : &effect_batches[tid];
+    size_t batched = 0, geo_from = rec.size();
+    auto flushEffects = [&]() {
+      if (pair_effects) pairBatchEffects(batched, A, *eb);
+      if (geometry_effects) geometryEffects(rec, geo_from, *eb);
+      batched = 0;
+      geo_from = rec.size();
+    };
+#pragma omp for schedule(static) nowait
     for (int i = 0; i < N; ++i) {
       const Eigen::Vector3d xi = x[i], vi = v[i], wi = w[i];
       Eigen::Vector3d Fi = Eigen::Vector3d::Zero(), Ti = Eigen::Vector3d::Zero();
@@ -143,12 +141,28 @@ bool Simulation::Impl::pairPhase(int64_t& touching, int64_t& geo_count, double* 
         aj_acc.mr += out.rolling_j;
         touched[k] = 1;
         ++touching;
+        if (pair_effects) {
+          eb->ensure(batched + 1);
+          eb->particle[batched] = i;
+          eb->partner[batched] = j;
+          eb->material_i[batched] = mati;
+          eb->material_j[batched] = mat[j];
+          eb->geometry[batched] = 0;
+          eb->normal[batched] = g.n;
+          eb->overlap[batched] = g.delta;
+          eb->r_star[batched] = g.r_star;
+          eb->point[batched] = point;
+          eb->v_rel[batched] = g.v_rel;
+          ++batched;
+        }
       }
       A[i].f += Fi;
       A[i].t += Ti;
       A[i].mr += Mi;
       geo_count += geometryOf(i, fl, rec, scratch);
+      if (eb && (batched >= static_cast<size_t>(kChunkTarget) || rec.size() - geo_from >= 256)) flushEffects();
     }
+    if (eb) flushEffects();  // (nowait: the caller's barrier follows)
   }
   return false;
 }
@@ -172,10 +186,11 @@ void Simulation::Impl::pairBlockSimdT(int b, int e, int tid, Acc* A, Flag& fl, s
                                         int64_t& touching, int64_t& geo_count, OnTheFlyIntegration* otf) {
   PairChunk& ch = chunks[tid];
   if (kCap > 0) {
-    if (ch.cap != kCap) ch.reserve(kCap);
+    if (ch.cap != kCap) ch.reserve(kCap, pair_effects);
   } else if (ch.cap < kChunkTarget + max_row + 4) {
-    ch.reserve(kChunkTarget + max_row + 4);
+    ch.reserve(kChunkTarget + max_row + 4, pair_effects);
   }
+  engine::EffectBatch* eb = effects.empty() ? nullptr : &effect_batches[tid];
   auto& row_f = row_sums[tid];
   if (static_cast<int>(row_f.size()) < kChunkTarget) row_f.resize(kChunkTarget);
   detail::PairKernelArgs ka;
@@ -274,6 +289,7 @@ void Simulation::Impl::pairBlockSimdT(int b, int e, int tid, Acc* A, Flag& fl, s
       ka.cpair = Cp;
       ka.uniform = uniform;
       ka.pair = pair0;
+      ka.contact_out = pair_effects ? ch.contact.data() : nullptr;
       detail::pairKernel(ka);
       // accumulate in list order, exactly as the scalar loop: the sums of row i over
       // its own entries (Fi = 0 + F1 + F2 ...) go to RowF[i - row0]; the partners' sums
@@ -338,19 +354,21 @@ void Simulation::Impl::pairBlockSimdT(int b, int e, int tid, Acc* A, Flag& fl, s
         A[i].t += rs.t;
         A[i].mr += rs.mr;
       }
+      if (pair_effects) pairChunkEffects(ch, n, S, A, *eb);
     }
+    const size_t geo_from = rec.size();
     for (int i = row0; i < row; ++i)
       if (all_near || geo_near[i]) geo_count += geometryOf(i, fl, rec, scratch);
+    if (geometry_effects) geometryEffects(rec, geo_from, *eb);
     // (a flagged contact stops it: the blow-up report shows the sphere before the step)
     if (otf && fl.reason == kNone && row > otf->from)
       integrateRange(std::max(row0, otf->from), row, otf->in, *otf->fl, *otf->md2);
   }
 }
 
-// Pair phase, then integration, in one parallel region (one fork and join per step, not
-// two; same operations, so the same results as pairForces() then integrate()). A flag
-// raised by the pair phase skips the rest of the integration; checkFlags() then reports
-// it (spheres integrated on the fly before it keep their new state).
+// Pair phase, then integration, in one parallel region (one fork and join per step). A
+// flag raised by the pair phase skips the rest of the integration; checkFlags() then
+// reports it (spheres integrated on the fly before it keep their new state).
 void Simulation::Impl::forcesAndIntegration() {
   pairSetup();
   int64_t touching = 0, geo_count = 0;
@@ -368,13 +386,6 @@ void Simulation::Impl::forcesAndIntegration() {
   }
   stats.touching_pairs = touching;
   stats.geometry_contacts = geo_count;
-  max_disp2 = md2;
-}
-
-void Simulation::Impl::integrate() {
-  double md2 = 0.0;
-#pragma omp parallel num_threads(threads) reduction(max : md2)
-  integratePhase(md2);
   max_disp2 = md2;
 }
 
