@@ -81,10 +81,26 @@ struct PairCoefficients {
   double cohesion = 0.0;        ///< energy density k [J/m^3]
 };
 
-/// K1 / R* = 5 min(Y_a, Y_b) [Pa] of two materials (docs/PHYSICS.md §1.1): the one place
-/// the formula is written. +inf where neither material has a yield strength.
+/// The hysteretic spring's loading stiffness K1 = kK1PerRadiusYield R* Y, Y = min(Y_a, Y_b)
+/// (docs/PHYSICS.md §1.1): this constant, pairYieldStrength(), k1PerRadius() and
+/// elasticSpringForce() are the one place the formula is written.
+constexpr double kK1PerRadiusYield = 5.0;
+
+/// Y = min(Y_a, Y_b) [Pa] of two materials; +inf where neither has a yield strength.
+inline double pairYieldStrength(const Material& a, const Material& b) {
+  return std::min(a.yield_strength_pa, b.yield_strength_pa);
+}
+
+/// K1 / R* = 5 Y [Pa] of two materials.
 inline double k1PerRadius(const Material& a, const Material& b) {
-  return 5.0 * std::min(a.yield_strength_pa, b.yield_strength_pa);
+  return kK1PerRadiusYield * pairYieldStrength(a, b);
+}
+
+/// s K1 delta = s 5 R* Y delta [N] (s a factor, e.g. a friction coefficient): the spring's
+/// elastic normal force on the K1 branch, for the contact effects, evaluated left to right
+/// in this order (the effects' results depend on it to the bit).
+inline double elasticSpringForce(double s, double r_star, double yield, double delta) {
+  return s * kK1PerRadiusYield * r_star * yield * delta;
 }
 
 /// The coefficients of a material pair (LAMMPS' mix_coeffs): K1 / R* = k1PerRadius(),

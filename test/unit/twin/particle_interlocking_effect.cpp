@@ -22,18 +22,18 @@ class ParticleInterlockingEffect : public ContactEffect {
   }
   void configure(const EffectValues& v, const MaterialTable& materials) override {
     dmu_ = v.at("friction_increase");
-    k1_ = PairK1Table(materials);
+    yield_ = PairYieldTable(materials);
   }
   EffectContacts contacts() const override { return EffectContacts::kParticlePairs; }
   void accumulate(const ContactBatch& b, Eigen::Vector3d* force) const override {
     if (dmu_ == 0.0) return;
     for (size_t c = 0; c < b.size; ++c)
-      if (!b.geometry[c]) force[c] += kineticFriction(b, c, dmu_, k1_);  // particle pairs only
+      if (!b.geometry[c]) force[c] += kineticFriction(b, c, dmu_, yield_);  // particle pairs only
   }
 
  private:
   double dmu_ = 0.0;
-  PairK1Table k1_;
+  PairYieldTable yield_;  // per material pair
 };
 
 }  // namespace

@@ -87,30 +87,30 @@ class ContactEffect {
   virtual EffectContacts contacts() const { return EffectContacts::kAll; }
 };
 
-/// K1 / R* = k1PerRadius() (contact_law.h, the one place the formula is written) of every
-/// material pair, for effects loaded by the hysteretic spring's elastic normal force K1 delta.
-struct PairK1Table {
+/// The yield strength Y = pairYieldStrength() (contact_law.h) of every material pair, for
+/// effects loaded by the hysteretic spring's elastic normal force K1 delta.
+struct PairYieldTable {
   int materials = 0;
-  std::vector<double> k1_per_radius;  ///< [Pa] by material_i * materials + material_j; +inf: no yield strength
-  PairK1Table() = default;
-  explicit PairK1Table(const MaterialTable& table) : materials(table.size()) {
+  std::vector<double> yield_pa;  ///< [Pa] by material_i * materials + material_j; +inf: none given
+  PairYieldTable() = default;
+  explicit PairYieldTable(const MaterialTable& table) : materials(table.size()) {
     for (int a = 0; a < materials; ++a)
-      for (int b = 0; b < materials; ++b) k1_per_radius.push_back(k1PerRadius(table.material(a), table.material(b)));
+      for (int b = 0; b < materials; ++b) yield_pa.push_back(pairYieldStrength(table.material(a), table.material(b)));
   }
-  double at(int a, int b) const { return k1_per_radius[static_cast<size_t>(a) * materials + b]; }
+  double at(int a, int b) const { return yield_pa[static_cast<size_t>(a) * materials + b]; }
 };
 
 /// Kinetic friction of coefficient `mu` against the tangential slip of contact c, loaded by
-/// the hysteretic spring's elastic normal force K1 delta, K1 = 5 R* min(Y_i, Y_j)
-/// (docs/PHYSICS.md §1.1; `k1` from PairK1Table): F = -mu K1 delta v_t / |v_t|.
-/// Zero without slip or where neither material has a yield strength.
-inline Eigen::Vector3d kineticFriction(const ContactBatch& b, size_t c, double mu, const PairK1Table& k1) {
+/// the hysteretic spring's elastic normal force K1 delta = elasticSpringForce()
+/// (docs/PHYSICS.md §1.1): F = -mu K1 delta v_t / |v_t|. Zero without slip or where neither
+/// material has a yield strength.
+inline Eigen::Vector3d kineticFriction(const ContactBatch& b, size_t c, double mu, const PairYieldTable& yield) {
   const Eigen::Vector3d& n = b.normal[c];
   const Eigen::Vector3d v_t = b.v_rel[c] - b.v_rel[c].dot(n) * n;
   const double speed = v_t.norm();
-  const double k1_per_radius = k1.at(b.material_i[c], b.material_j[c]);
-  if (speed < 1e-9 || !std::isfinite(k1_per_radius) || b.overlap[c] <= 0.0) return Eigen::Vector3d::Zero();
-  return (-mu * k1_per_radius * b.r_star[c] * b.overlap[c] / speed) * v_t;
+  const double y = yield.at(b.material_i[c], b.material_j[c]);
+  if (speed < 1e-9 || !std::isfinite(y) || b.overlap[c] <= 0.0) return Eigen::Vector3d::Zero();
+  return (elasticSpringForce(-mu, b.r_star[c], y, b.overlap[c]) / speed) * v_t;
 }
 
 }  // namespace soilbin_twin::dem

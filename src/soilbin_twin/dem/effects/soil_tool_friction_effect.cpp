@@ -2,7 +2,7 @@
 // Extra soil-tool friction (a rougher or rusted steel face than the pair table's
 // mu_s = 0.7): a sliding force F_t = -dmu K1 delta t on particle-geometry contacts, with
 // t = v_t / |v_t| the direction of the tangential slip, K1 delta the elastic normal force
-// of the hysteretic spring (K1 = 5 R* min(Y_i, Y_j), PHYSICS.md 1.1; the tool's Y is not
+// of the hysteretic spring (K1 = 5 R* min(Y_i, Y_j), docs/PHYSICS.md §1.1; the tool's Y is not
 // given, so the particle's is used) and dmu the added friction coefficient. It is applied
 // as kinetic friction on top of the base model's tangential spring (no extra history).
 // Signature: forces that grow with the tool's sliding area, the sweep's long blade faces
@@ -21,18 +21,18 @@ class SoilToolFrictionEffect : public ContactEffect {
   }
   void configure(const EffectValues& v, const MaterialTable& materials) override {
     dmu_ = v.at("friction_increase");
-    k1_ = PairK1Table(materials);
+    yield_ = PairYieldTable(materials);
   }
   EffectContacts contacts() const override { return EffectContacts::kGeometry; }
   void accumulate(const ContactBatch& b, Eigen::Vector3d* force) const override {
     if (dmu_ == 0.0) return;
     for (size_t c = 0; c < b.size; ++c)
-      if (b.geometry[c]) force[c] += kineticFriction(b, c, dmu_, k1_);
+      if (b.geometry[c]) force[c] += kineticFriction(b, c, dmu_, yield_);
   }
 
  private:
   double dmu_ = 0.0;
-  PairK1Table k1_;
+  PairYieldTable yield_;  // per material pair
 };
 
 }  // namespace

@@ -2,10 +2,10 @@
 // Contact effects (effects/contact_effect.h) inside the threaded pair pass: each thread
 // hands the effects its chunks of touching contacts as batches (particle pairs right after
 // the pair kernel or the scalar pair loop, geometry contacts after the chunk's geometry
-// pass), in buffers sized once, and applies their forces at the contact points before any
-// of the chunk's spheres is integrated. A pair's effect force goes into the thread's own
-// accumulator like the pair's base force, a geometry contact's into the sphere's geometry
-// force and the mesh's contact record.
+// pass), in buffers sized once. A geometry contact's effect force goes into the sphere's
+// geometry force and the mesh's contact record at once; a pair's waits by list entry and
+// the integration folds it into both spheres' sums in list order (foldPairEffects()), the
+// order of the serial pass this replaced, so the results did not change.
 #include "soilbin_twin/dem/engine/engine_state.h"
 
 namespace soilbin_twin::dem {
@@ -14,7 +14,7 @@ using namespace engine;
 
 void EffectBatch::ensure(size_t n) {
   if (particle.size() >= n) return;
-  particle.resize(n); partner.resize(n); material_i.resize(n); material_j.resize(n); geometry.resize(n);
+  particle.resize(n); entry.resize(n); material_i.resize(n); material_j.resize(n); geometry.resize(n);
   normal.resize(n); point.resize(n); v_rel.resize(n); force.resize(n); overlap.resize(n); r_star.resize(n);
 }
 
@@ -28,7 +28,7 @@ ContactBatch EffectBatch::view(size_t n) const {
 }
 
 size_t EffectBatch::bytes() const {
-  return (particle.capacity() + partner.capacity() + material_i.capacity() + material_j.capacity()) * sizeof(int32_t) +
+  return (particle.capacity() + entry.capacity() + material_i.capacity() + material_j.capacity()) * sizeof(int32_t) +
          geometry.capacity() + (normal.capacity() + point.capacity() + v_rel.capacity() + force.capacity()) * sizeof(Eigen::Vector3d) +
          (overlap.capacity() + r_star.capacity()) * sizeof(double);
 }
@@ -56,7 +56,23 @@ void runEffects(const std::vector<std::unique_ptr<ContactEffect>>& effects, Effe
 
 }  // namespace
 
-void Simulation::Impl::pairChunkEffects(const PairChunk& ch, int n, size_t S, Acc* A, EffectBatch& eb) {
+void Simulation::Impl::effectsIndex() {
+  const int N = n();
+  const size_t M = nb_j.size();
+  if (entry_effect_force.size() != M) {  // (at a rebuild only)
+    entry_effect_force.resize(M);
+    entry_effect_point.resize(M);
+  }
+  if (static_cast<int>(partner_start.size()) == N + 1) return;
+  partner_start.assign(N + 1, 0);
+  for (size_t k = 0; k < M; ++k) ++partner_start[nb_j[k] + 1];
+  for (int s = 0; s < N; ++s) partner_start[s + 1] += partner_start[s];
+  partner_entries.resize(M);
+  std::vector<int32_t> fill(partner_start.begin(), partner_start.end() - 1);
+  for (size_t k = 0; k < M; ++k) partner_entries[fill[nb_j[k]]++] = static_cast<int32_t>(k);  // ascending k
+}
+
+void Simulation::Impl::pairChunkEffects(const PairChunk& ch, int n, size_t S, EffectBatch& eb) {
   if (n == 0) return;
   eb.ensure(n);
   const double* in = ch.in.data();
@@ -68,7 +84,7 @@ void Simulation::Impl::pairChunkEffects(const PairChunk& ch, int n, size_t S, Ac
     const double delta = out[detail::kDelta * S + c];
     const Eigen::Vector3d ai = -(in[detail::kRi * S + c] - 0.5 * delta) * nrm;  // as the kernel's lever arm
     eb.particle[c] = i;
-    eb.partner[c] = j;
+    eb.entry[c] = ch.ck[c];
     eb.material_i[c] = mat[i];
     eb.material_j[c] = mat[j];
     eb.geometry[c] = 0;
@@ -78,20 +94,37 @@ void Simulation::Impl::pairChunkEffects(const PairChunk& ch, int n, size_t S, Ac
     eb.point[c] = x[i] + ai;
     eb.v_rel[c] = Eigen::Vector3d(co[detail::kVrx * S + c], co[detail::kVry * S + c], co[detail::kVrz * S + c]);
   }
-  pairBatchEffects(n, A, eb);
+  pairBatchEffects(n, eb);
 }
 
-void Simulation::Impl::pairBatchEffects(size_t n, Acc* A, EffectBatch& eb) {
+// The pairs' effect forces wait by list entry until the integration folds them into each
+// sphere's sums (foldPairEffects()): then every sphere receives them in list order after
+// all of thread 0's base forces, whichever thread evaluated them, so the results depend on
+// the thread count only as the base forces' do.
+void Simulation::Impl::pairBatchEffects(size_t n, EffectBatch& eb) {
   if (n == 0) return;
   runEffects(effects, EffectContacts::kGeometry, n, eb);
   for (size_t c = 0; c < n; ++c) {
-    const int i = eb.particle[c], j = eb.partner[c];
-    const Eigen::Vector3d& add = eb.force[c];
-    const Eigen::Vector3d& pt = eb.point[c];
-    A[i].f += add;
-    A[i].t += (pt - x[i]).cross(add);
-    A[j].f -= add;
-    A[j].t -= (pt - x[j]).cross(add);
+    entry_effect_force[eb.entry[c]] = eb.force[c];
+    entry_effect_point[eb.entry[c]] = eb.point[c];
+  }
+}
+
+// In list order: first the entries where s is the partner j (rows before s), then s's own
+// row; the torque about s's centre from the contact point.
+void Simulation::Impl::foldPairEffects(int s, const Eigen::Vector3d& xs, Acc& q) const {
+  for (int p = partner_start[s]; p < partner_start[s + 1]; ++p) {
+    const int k = partner_entries[p];
+    if (!touched[k]) continue;
+    const Eigen::Vector3d& add = entry_effect_force[k];
+    q.f -= add;
+    q.t -= (entry_effect_point[k] - xs).cross(add);
+  }
+  for (int k = nb_start[s]; k < nb_start[s + 1]; ++k) {
+    if (!touched[k]) continue;
+    const Eigen::Vector3d& add = entry_effect_force[k];
+    q.f += add;
+    q.t += (entry_effect_point[k] - xs).cross(add);
   }
 }
 
@@ -102,7 +135,7 @@ void Simulation::Impl::geometryEffects(std::vector<GeoRecord>& rec, size_t from,
   for (size_t c = 0; c < n; ++c) {
     const GeoRecord& g = rec[from + c];
     eb.particle[c] = g.particle;
-    eb.partner[c] = static_cast<int32_t>(from + c);
+    eb.entry[c] = -1;
     eb.material_i[c] = mat[g.particle];
     eb.material_j[c] = g.material_j;
     eb.geometry[c] = 1;

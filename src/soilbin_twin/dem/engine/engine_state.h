@@ -69,7 +69,7 @@ struct PairChunk {
 /// One thread's buffers of a ContactBatch (effects_pass.cpp): sized once for the largest
 /// batch, then reused, so the effects allocate nothing per step.
 struct EffectBatch {
-  std::vector<int32_t> particle, partner, material_i, material_j;  // partner: j, or the geometry record
+  std::vector<int32_t> particle, entry, material_i, material_j;  // entry: the pair's list entry
   std::vector<uint8_t> geometry;
   std::vector<Eigen::Vector3d> normal, point, v_rel, force;
   std::vector<double> overlap, r_star;
@@ -137,7 +137,8 @@ struct IntegrationInputs {
   double h, vmax2;
   Eigen::Vector3d grav;
   int na, n;
-  bool one_full;  // one accumulator covering every sphere (1 thread): no per-sphere range loop
+  bool one_full;      // one accumulator covering every sphere (1 thread): no per-sphere range loop
+  bool pair_effects;  // fold the pairs' effect forces into thread 0's sums (foldPairEffects())
 };
 
 /// Rows [from, e) of a block whose spheres no other thread's accumulator covers are
@@ -260,6 +261,8 @@ struct Simulation::Impl {
   std::vector<engine::PairChunk> chunks;                   // SIMD pair path
   std::vector<std::vector<engine::ChunkRowSum>> row_sums;  // a chunk's row sums
   std::vector<engine::EffectBatch> effect_batches;         // contact effects
+  // the effects' force on i and the contact point of each touching pair, by list entry
+  std::vector<Eigen::Vector3d> entry_effect_force, entry_effect_point;
   // list entries (~500 contacts) per kernel call: the chunk buffers stay in L2
   // (bench/dem/README.md has the measurements)
   static constexpr int kChunkTarget = 1024;
@@ -286,6 +289,9 @@ struct Simulation::Impl {
   // (they move less than skin / 2), keep geo_force = geo_torque = geo_rolling = 0 and skip
   // geometryOf(). Empty (or stale size): every sphere is checked.
   std::vector<uint8_t> geo_near;
+  // with pair effects: the list entries of which each sphere is the partner j, in list
+  // order (partner_entries[partner_start[j] ...]); empty: rebuild (effectsIndex())
+  std::vector<int32_t> partner_start, partner_entries;
   // The one invalidation of the caches above: after a rebuild, a permutation, a checkpoint
   // load, new planes or new pair constants.
   void invalidateCaches() {
@@ -293,6 +299,7 @@ struct Simulation::Impl {
     e_rstar.clear();
     part_rebuild = -1;
     geo_near.clear();
+    partner_start.clear();
   }
 
   int n() const { return static_cast<int>(x.size()); }
@@ -338,6 +345,8 @@ struct Simulation::Impl {
   void forcesAndIntegration();
   IntegrationInputs integrationInputs() const;
   void integrateRange(int i0, int i1, const IntegrationInputs& in, Flag& fl, double& md2);
+  template <bool kPairEffects>
+  void integrateRangeT(int i0, int i1, const IntegrationInputs& in, Flag& fl, double& md2);
   void integratePhase(double& md2);
   void integrateDeferred(double& md2);
 
@@ -345,11 +354,14 @@ struct Simulation::Impl {
   void integrateClumps(double& md2);
 
   // ---- engine/effects_pass.cpp: contact effects inside the pair pass ------------------
-  void useEffects();  // at construction: which contacts the effects act on
-  // the effects' forces on the kernel chunk's n touching pairs, into the thread's accumulator
-  void pairChunkEffects(const engine::PairChunk& ch, int n, size_t stride, Acc* A, engine::EffectBatch& eb);
+  void useEffects();    // at construction: which contacts the effects act on
+  void effectsIndex();  // before a pair pass with pair effects: partner index, entry buffers
+  // the effects' forces on the kernel chunk's n touching pairs, kept by list entry
+  void pairChunkEffects(const engine::PairChunk& ch, int n, size_t stride, engine::EffectBatch& eb);
   // the same for the scalar pair loop's contacts collected in eb (n of them)
-  void pairBatchEffects(size_t n, Acc* A, engine::EffectBatch& eb);
+  void pairBatchEffects(size_t n, engine::EffectBatch& eb);
+  // sphere s's (at xs) pair effect forces and torques added to its sums q, in list order
+  void foldPairEffects(int s, const Eigen::Vector3d& xs, Acc& q) const;
   // the effects' forces on the geometry contacts rec[from, end)
   void geometryEffects(std::vector<GeoRecord>& rec, size_t from, engine::EffectBatch& eb);
 };

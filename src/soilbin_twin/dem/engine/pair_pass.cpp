@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
 // The particle-pair pass and the integration fused into it: the scalar pair loop and the
 // SIMD path (chunks of touching pairs through the pair kernel, accumulated in list order),
-// each sphere's geometry contacts in the same pass, and the semi-implicit Euler update of
-// the free spheres (on the fly after their chunk where no other thread can still add to
-// them, the rest after the barrier).
+// each sphere's geometry contacts and the contact effects (effects_pass.cpp) in the same
+// pass, and the semi-implicit Euler update of the free spheres (on the fly after their
+// chunk where no other thread can still add to them, the rest after the barrier).
 #include "soilbin_twin/dem/engine/engine_state.h"
 
 #include <omp.h>
@@ -32,6 +32,7 @@ void Simulation::Impl::pairSetup() {  // shared inputs of the pair phase
     if (e_rstar.size() != nb_j.size()) entryConstants();  // (sizes e_ct and e_pair too)
     usePartition(threads);  // the team size asked for; pairPhase() redoes it if the team differs
   }
+  if (pair_effects) effectsIndex();
 }
 
 // Per list entry constants of the pair path, from the law's owners (contact_law.h):
@@ -88,7 +89,7 @@ bool Simulation::Impl::pairPhase(int64_t& touching, int64_t& geo_count, double* 
     engine::EffectBatch* eb = effects.empty() ? nullptr : &effect_batches[tid];
     size_t batched = 0, geo_from = rec.size();
     auto flushEffects = [&]() {
-      if (pair_effects) pairBatchEffects(batched, A, *eb);
+      if (pair_effects) pairBatchEffects(batched, *eb);
       if (geometry_effects) geometryEffects(rec, geo_from, *eb);
       batched = 0;
       geo_from = rec.size();
@@ -144,7 +145,7 @@ bool Simulation::Impl::pairPhase(int64_t& touching, int64_t& geo_count, double* 
         if (pair_effects) {
           eb->ensure(batched + 1);
           eb->particle[batched] = i;
-          eb->partner[batched] = j;
+          eb->entry[batched] = k;
           eb->material_i[batched] = mati;
           eb->material_j[batched] = mat[j];
           eb->geometry[batched] = 0;
@@ -354,7 +355,7 @@ void Simulation::Impl::pairBlockSimdT(int b, int e, int tid, Acc* A, Flag& fl, s
         A[i].t += rs.t;
         A[i].mr += rs.mr;
       }
-      if (pair_effects) pairChunkEffects(ch, n, S, A, *eb);
+      if (pair_effects) pairChunkEffects(ch, n, S, *eb);
     }
     const size_t geo_from = rec.size();
     for (int i = row0; i < row; ++i)
@@ -392,14 +393,21 @@ void Simulation::Impl::forcesAndIntegration() {
 engine::IntegrationInputs Simulation::Impl::integrationInputs() const {  // after the partition of this pass
   const int na = acc_used;
   return IntegrationInputs{dt, cfg.max_speed_mps * cfg.max_speed_mps, cfg.gravity_m_per_s2, na, n(),
-                           na == 1 && acc_lo[0] <= 0 && acc_hi[0] >= n()};
+                           na == 1 && acc_lo[0] <= 0 && acc_hi[0] >= n(), pair_effects};
 }
 
 // Integration of the spheres [i0, i1) (free spheres; clump elements only store their
 // force, torque and rolling torque for integrateClumps()). Reads every thread's
-// accumulator through acc_ptr; flags go to fl, the largest squared displacement since
-// the last rebuild to md2.
+// accumulator through acc_ptr, with pair effects thread 0's sums plus the effect forces
+// (foldPairEffects()); flags go to fl, the largest squared displacement since the last
+// rebuild to md2.
 void Simulation::Impl::integrateRange(int i0, int i1, const IntegrationInputs& in, Flag& fl, double& md2) {
+  if (in.pair_effects) integrateRangeT<true>(i0, i1, in, fl, md2);
+  else integrateRangeT<false>(i0, i1, in, fl, md2);
+}
+
+template <bool kPairEffects>
+void Simulation::Impl::integrateRangeT(int i0, int i1, const IntegrationInputs& in, Flag& fl, double& md2) {
   const double h = in.h;
   const Eigen::Vector3d grav = in.grav;
   const double vmax2 = in.vmax2;
@@ -422,7 +430,20 @@ void Simulation::Impl::integrateRange(int i0, int i1, const IntegrationInputs& i
   for (int i = i0; i < i1; ++i) {
     Eigen::Vector3d F = FG[i], T = TG[i];
     double Mr = MRG[i];
-    if (one_full) {
+    if constexpr (kPairEffects) {
+      Acc q0 = one_full || (i >= lo_a[0] && i < hi_a[0]) ? acc_p[0][i] : Acc{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0.0};
+      foldPairEffects(i, X[i], q0);
+      F += q0.f;
+      T += q0.t;
+      Mr += q0.mr;
+      for (int a = 1; a < na; ++a) {
+        if (i < lo_a[a] || i >= hi_a[a]) continue;  // +0 there
+        const Acc& q = acc_p[a][i];
+        F += q.f;
+        T += q.t;
+        Mr += q.mr;
+      }
+    } else if (one_full) {
       const Acc& q = acc_p[0][i];
       F += q.f;
       T += q.t;
