@@ -8,9 +8,11 @@
 //
 // Usage: dem_bench --scene config/dem/bench_scene.yaml [--cache DIR] [--threads N]
 //                  [--steps N] [--case bed|tool] [--force-out FILE] [--count N]
-//                  [--bed-xyzr FILE --zsurf Z] [--dt S]
+//                  [--bed-xyzr FILE --zsurf Z] [--dt S] [--effect TYPE:KEY=VALUE,...]
 // --bed-xyzr starts from a bed written by LIGGGHTS (in.export_bed: "x y z radius" after an
 // "ITEM: ATOMS" line), so both engines run the very same bed; contact history starts empty.
+// --effect (repeatable) switches a contact effect on for the timed run, on the same bed
+// (a cached bed is deposited without it), e.g. rate_dependent_damping:viscosity_pa_s=1.
 #include <omp.h>
 
 #include <chrono>
@@ -19,6 +21,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "soilbin_twin/dem/bed_builder.h"
 
@@ -27,6 +30,7 @@ using namespace soilbin_twin::dem;
 int main(int argc, char** argv) {
   std::string scene_path = "config/dem/bench_scene.yaml", cache = "/tmp/soilbin_dem_bench", which = "tool", force_out;
   std::string xyzr;
+  std::vector<EffectSpec> effects;
   double zsurf_arg = 0.32, dt_arg = 0.0;
   int threads = 0, count = 0;
   long steps = 2000;
@@ -42,6 +46,7 @@ int main(int argc, char** argv) {
     else if (a == "--bed-xyzr") xyzr = v;
     else if (a == "--zsurf") zsurf_arg = std::atof(v.c_str());
     else if (a == "--dt") dt_arg = std::atof(v.c_str());
+    else if (a == "--effect") effects.push_back(parseEffectSpec(v));
     else { std::fprintf(stderr, "unknown option %s\n", a.c_str()); return 2; }
   }
   try {
@@ -55,8 +60,16 @@ int main(int argc, char** argv) {
     std::unique_ptr<Simulation> sim;
     if (xyzr.empty()) {
       sim = loadOrDepositBed(sc, cache, &rep);
+      if (!effects.empty()) {  // the same bed, continued with the effects on
+        SceneConfig with = sc;
+        with.effects = effects;
+        auto e = std::make_unique<Simulation>(sc.materials, sim->config(), with.makeEffects());
+        e->loadCheckpoint(bedCachePath(sc, cache), bedConfigKey(sc));
+        sim = std::move(e);
+      }
     } else {
       sc.simulation.initial_overlap_tolerance_m = 1e-3;  // the imported bed is settled: it overlaps
+      sc.effects.insert(sc.effects.end(), effects.begin(), effects.end());
       sim = makeSimulation(sc);
       std::ifstream in(xyzr);
       if (!in) throw std::runtime_error(xyzr + ": cannot open");
@@ -134,15 +147,18 @@ int main(int argc, char** argv) {
     const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
     if (fo) std::fclose(fo);
     const double ps = static_cast<double>(sim->sphereCount()) * steps / wall;
+    std::string effect_names;
+    for (const auto& e : effects) effect_names += (effect_names.empty() ? "" : ",") + e.type;
+    if (effect_names.empty()) effect_names = "none";
     std::printf("RESULT case=%s threads=%d spheres=%d steps=%ld dt=%.5g wall_s=%.3f psteps_per_s=%.4g bytes_per_particle=%.0f "
                 "rebuilds=%lld contacts_per_particle=%.2f list_entries_per_particle=%.2f cpu_s=%.3f psteps_per_cpu_s=%.4g "
-                "state_hash=%016llx\n",
+                "state_hash=%016llx effects=%s\n",
                 which.c_str(), threads > 0 ? threads : omp_get_max_threads(), sim->sphereCount(), steps, dt, wall, ps,
                 sim->bytesPerSphere(), static_cast<long long>(sim->stats().neighbor_rebuilds - r0),
                 static_cast<double>(sim->stats().touching_pairs) / sim->sphereCount(),
                 static_cast<double>(sim->stats().list_entries) / sim->sphereCount(), cpu,
                 static_cast<double>(sim->sphereCount()) * steps / cpu,
-                static_cast<unsigned long long>(sim->stateHash()));
+                static_cast<unsigned long long>(sim->stateHash()), effect_names.c_str());
     if (mesh >= 0) {
       if (nwin > 0)
         std::printf("TOOLFORCE engine=soilbin window_s=0.09-0.18 mean_fx_n=%.1f mean_fz_n=%.1f mean_abs_f_n=%.1f samples=%d\n",

@@ -7,11 +7,14 @@
 # MPI ranks, in REPS alternating rounds (medians reported). Prints particle-steps/s, bytes
 # per particle, the ratios and the tool forces:
 # ours with the paper's EDEM contact model, ours with the LIGGGHTS decks' model
-# (config/dem/bench_scene_liggghts_model.yaml) and LIGGGHTS', side by side.
+# (config/dem/bench_scene_liggghts_model.yaml) and LIGGGHTS', side by side. Each round also
+# runs ours at 2 threads with one catalog contact effect on (EFFECT, default
+# rate_dependent_damping, which acts on every contact) and prints its rate next to the
+# baseline's and their ratio (goal: >= 0.9).
 # With BULK=1 it also deposits our own beds at 2900 and 2000 kg/m^3 and prints their bulk
 # density (paper: 1402 and 1009 kg/m^3).
 #
-# Usage: [REPS=3] bench/dem/run.sh [NSTEPS=2000] [BUILD_DIR=/tmp/build_dem]
+# Usage: [REPS=3] [EFFECT=TYPE:KEY=VALUE,...] bench/dem/run.sh [NSTEPS=2000] [BUILD_DIR=/tmp/build_dem]
 # The LIGGGHTS deposit (about 5 min) and our beds are cached in $WORK between runs.
 set -euo pipefail
 NSTEPS=${1:-2000}
@@ -49,15 +52,16 @@ if [ "$NSTEPS" -ge 19600 ]; then TA=0.09; TB=0.18; else TA=$(awk -v t="$T_END" '
 # this machine's speed drifts by +-20 % over minutes, so each ratio compares runs made
 # back to back, and the figures are medians over the rounds.
 REPS=${REPS:-3}
+EFFECT=${EFFECT:-rate_dependent_damping:viscosity_pa_s=1}
 # OpenMP wait policy: the library's default unless OMP_WAIT_POLICY is set, as a user runs
 # the engine (idle threads spin a while before they sleep, as MPI ranks busy-poll). On a
 # machine shared with other jobs, OMP_WAIT_POLICY=PASSIVE keeps a spinning thread from
 # taking the core its partner needs.
 median() { tr ' ' '\n' | grep . | sort -g | awk '{a[NR] = $1} END { printf "%.4g", NR % 2 ? a[(NR + 1) / 2] : (a[NR / 2] + a[NR / 2 + 1]) / 2 }'; }
 field() { grep '^RESULT' "$1" | sed "s/.* $2=\([^ ]*\).*/\1/"; }
-soilbin() {  # threads scene out force_file
+soilbin() {  # threads scene out force_file [dem_bench options]
   "$BENCH" --scene "$REPO/config/dem/$2" --bed-xyzr bed_xyzr.txt --zsurf 0.32 --dt 9.2e-6 --threads "$1" \
-    --steps "$NSTEPS" --case tool --force-out "$4" > "$3" 2>&1 || { cat "$3"; exit 1; }
+    --steps "$NSTEPS" --case tool --force-out "$4" "${@:5}" > "$3" 2>&1 || { cat "$3"; exit 1; }
 }
 declare -A ALL
 echo "1-min load before: $(cut -d' ' -f1 /proc/loadavg) (other jobs on the machine slow both engines)"
@@ -66,22 +70,24 @@ for r in $(seq "$REPS"); do
   soilbin 1 bench_scene.yaml out.soilbin_t1 force_soilbin_t1.txt
   liggghts -in in.bench_tool -var nsteps "$NSTEPS" -var ffile force_liggghts_np1.txt -log log.lig_np1 > out.lig_np1 2>&1
   soilbin 2 bench_scene.yaml out.soilbin_t2 force_soilbin_t2.txt
+  soilbin 2 bench_scene.yaml out.soilbin_effect_t2 force_soilbin_effect_t2.txt --effect "$EFFECT"
   mpirun --allow-run-as-root -np 2 liggghts -in in.bench_tool -var nsteps "$NSTEPS" -var ffile force_liggghts_np2.txt \
     -log log.lig_np2 > out.lig_np2 2>&1
-  s1=$(field out.soilbin_t1 psteps_per_s); s2=$(field out.soilbin_t2 psteps_per_s)
+  s1=$(field out.soilbin_t1 psteps_per_s); s2=$(field out.soilbin_t2 psteps_per_s); e2=$(field out.soilbin_effect_t2 psteps_per_s)
   l1=$(loop_rate log.lig_np1); l2=$(loop_rate log.lig_np2)
-  ALL[s1]+="$s1 "; ALL[s2]+="$s2 "; ALL[l1]+="$l1 "; ALL[l2]+="$l2 "
+  ALL[s1]+="$s1 "; ALL[s2]+="$s2 "; ALL[l1]+="$l1 "; ALL[l2]+="$l2 "; ALL[e2]+="$e2 "
+  ALL[qe]+="$(awk -v a="$e2" -v b="$s2" 'BEGIN { printf "%.3f", a / b }') "
   ALL[c1]+="$(field out.soilbin_t1 psteps_per_cpu_s) "; ALL[c2]+="$(field out.soilbin_t2 psteps_per_cpu_s) "
   ALL[q1]+="$(awk -v a="$s1" -v b="$l1" 'BEGIN { printf "%.3f", a / b }') "
   ALL[q2]+="$(awk -v a="$s2" -v b="$l2" 'BEGIN { printf "%.3f", a / b }') "
-  echo "round $r: soilbin $s1 / $s2, LIGGGHTS $l1 / $l2 p-steps/s (1 / 2 threads or ranks)"
+  echo "round $r: soilbin $s1 / $s2, LIGGGHTS $l1 / $l2 p-steps/s (1 / 2 threads or ranks); soilbin with the effect $e2 (2 threads)"
 done
 BYTES=$(field out.soilbin_t2 bytes_per_particle)
 # the same scene with the LIGGGHTS decks' contact model (bench_scene_liggghts_model.yaml):
 # tells the engines' tool-force difference apart from the models'
 soilbin 2 bench_scene_liggghts_model.yaml out.soilbin_ligmodel_t2 force_soilbin_ligmodel_t2.txt
 declare -A RATE
-for k in s1 s2 l1 l2 c1 c2 q1 q2; do RATE[$k]=$(echo "${ALL[$k]}" | median); done
+for k in s1 s2 l1 l2 c1 c2 q1 q2 e2 qe; do RATE[$k]=$(echo "${ALL[$k]}" | median); done
 RATE[m2]=$(field out.soilbin_ligmodel_t2 psteps_per_s)
 LIG_BYTES=$(grep -a "Memory usage per processor" log.lig_np1 | tail -1 | awk '{printf "%.0f", $(NF-1) * 1048576 / 19910}')
 
@@ -89,10 +95,12 @@ echo "== soilbin DEM vs LIGGGHTS 3.8 (Debian), same bed, tine at 0.5 m/s, $NSTEP
 printf "%-32s %14s   %s\n" "engine (median of $REPS)" "p-steps/s" "rounds"
 printf "%-32s %14s   %s\n" "soilbin, 1 thread" "${RATE[s1]}" "${ALL[s1]}" "soilbin, 2 threads" "${RATE[s2]}" "${ALL[s2]}" \
   "LIGGGHTS, 1 rank" "${RATE[l1]}" "${ALL[l1]}" "LIGGGHTS, 2 MPI ranks" "${RATE[l2]}" "${ALL[l2]}" \
-  "soilbin, LIGGGHTS' model, 2 thr" "${RATE[m2]}" "(once)"
+  "soilbin, LIGGGHTS' model, 2 thr" "${RATE[m2]}" "(once)" \
+  "soilbin, 2 thr, one effect" "${RATE[e2]}" "${ALL[e2]}"
 echo "soilbin per CPU-second: 1 thread ${RATE[c1]}, 2 threads ${RATE[c2]} (N x steps / process CPU time)"
 echo "1-min load after: $(cut -d' ' -f1 /proc/loadavg)"
 echo "RATIO 1 thread / 1 rank = ${RATE[q1]} ; 2 threads / 2 ranks = ${RATE[q2]} (goal >= 3; medians of the rounds' ratios: ${ALL[q1]}/ ${ALL[q2]})"
+echo "EFFECT $EFFECT at 2 threads: ${RATE[e2]} p-steps/s against the baseline's ${RATE[s2]}, ratio ${RATE[qe]} (goal >= 0.9; median of the rounds' ratios: ${ALL[qe]})"
 echo "bytes per particle: soilbin ${BYTES} (all per-sphere and per-contact arrays, 2 threads); LIGGGHTS ~${LIG_BYTES} ('Memory usage per processor' / atoms, 1 rank)"
 echo "tool force, mean over t = ${TA}-${TB} s (force on the tine, N; draft = -Fx):"
 read -r a b n <<< "$(force_stats force_soilbin_t2.txt 1 3 5 "$TA" "$TB")"

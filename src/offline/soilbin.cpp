@@ -10,7 +10,6 @@
 #include <cstdlib>
 #include <cstring>
 #include <unistd.h>
-#include <map>
 #include <optional>
 #include <iostream>
 #include <memory>
@@ -212,28 +211,6 @@ int compareCommand(const std::string& bag, const std::string& twin_path, const s
   return 0;
 }
 
-/// --effect NAME:KEY=VALUE[,KEY=VALUE...] → an effect spec (checked against the registry).
-soilbin_twin::dem::EffectSpec parseEffect(const std::string& text) {
-  const auto colon = text.find(':');
-  std::map<std::string, double> params;
-  const std::string name = text.substr(0, colon);
-  if (colon != std::string::npos) {
-    std::string rest = text.substr(colon + 1);
-    while (!rest.empty()) {
-      const auto comma = rest.find(',');
-      const std::string kv = rest.substr(0, comma);
-      const auto eq = kv.find('=');
-      char* end = nullptr;
-      const double v = eq == std::string::npos ? 0.0 : std::strtod(kv.c_str() + eq + 1, &end);
-      if (eq == std::string::npos || end == kv.c_str() + eq + 1 || *end != '\0')
-        throw std::runtime_error("--effect '" + text + "': '" + kv + "' must be KEY=NUMBER");
-      params[kv.substr(0, eq)] = v;
-      rest = comma == std::string::npos ? "" : rest.substr(comma + 1);
-    }
-  }
-  return soilbin_twin::dem::parseEffectSpec(name, params);
-}
-
 void printProgress(const std::string& scenario, const soilbin_twin::twin::TwinProgress& p) {
   std::fprintf(stderr, "  %-5s simulated %.3f / %.3f s (%5.1f %%)  cart x %.3f m  real-time factor %.4f  ETA %.0f s\n",
                scenario.c_str(), p.simulated_s, p.total_s, 100.0 * p.fraction, p.cart_bin_x_m, p.real_time_factor, p.eta_s);
@@ -363,7 +340,7 @@ int main(int argc, char** argv) {
         else if (a == "--horizontal") horizontal = val;
         else if (a == "--fusion") fusion = val;
         else if (a == "--seed") model.bed_seed = std::stoull(val);
-        else if (a == "--effect") model.effects.push_back(parseEffect(val));
+        else if (a == "--effect") model.effects.push_back(soilbin_twin::dem::parseEffectSpec(val));  // NAME:KEY=VALUE,...
         else return usage();
       }
       if (cmd == "diagnose") {

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <stdexcept>
 
 namespace soilbin_twin::dem {
@@ -73,6 +74,26 @@ EffectSpec parseEffectSpec(const std::string& type, const std::map<std::string, 
     spec.values[key] = value;
   }
   return spec;
+}
+
+EffectSpec parseEffectSpec(const std::string& text) {
+  const auto colon = text.find(':');
+  std::map<std::string, double> params;
+  if (colon != std::string::npos) {
+    std::string rest = text.substr(colon + 1);
+    while (!rest.empty()) {
+      const auto comma = rest.find(',');
+      const std::string kv = rest.substr(0, comma);
+      const auto eq = kv.find('=');
+      char* end = nullptr;
+      const double v = eq == std::string::npos ? 0.0 : std::strtod(kv.c_str() + eq + 1, &end);
+      if (eq == std::string::npos || end == kv.c_str() + eq + 1 || *end != '\0')
+        throw EffectSpecError("effect '" + text + "': '" + kv + "' must be KEY=NUMBER", kv.substr(0, eq));
+      params[kv.substr(0, eq)] = v;
+      rest = comma == std::string::npos ? "" : rest.substr(comma + 1);
+    }
+  }
+  return parseEffectSpec(text.substr(0, colon), params);
 }
 
 std::unique_ptr<ContactEffect> makeContactEffect(const EffectSpec& spec, const MaterialTable& materials) {

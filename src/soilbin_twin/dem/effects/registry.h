@@ -50,6 +50,10 @@ class EffectSpecError : public std::invalid_argument {
 /// Throws EffectSpecError.
 EffectSpec parseEffectSpec(const std::string& type, const std::map<std::string, double>& params);
 
+/// The same from the command-line form `TYPE[:KEY=VALUE[,KEY=VALUE...]]`, e.g.
+/// `rate_dependent_damping:viscosity_pa_s=20`. Throws EffectSpecError.
+EffectSpec parseEffectSpec(const std::string& text);
+
 /// A new instance of the spec's effect, configured with its values and the material table.
 std::unique_ptr<ContactEffect> makeContactEffect(const EffectSpec& spec, const MaterialTable& materials);
 
