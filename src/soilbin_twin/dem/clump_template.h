@@ -16,7 +16,7 @@ struct ClumpSphere {
 };
 
 /// Rigid multi-sphere body. Mass and inertia are those of the *union* of the (possibly
-/// overlapping) spheres, integrated on a voxel grid (PHYSICS.md 1.6), so overlaps are not
+/// overlapping) spheres, integrated on a voxel grid (docs/PHYSICS.md §1.6), so overlaps are not
 /// counted twice. After computeMassProperties() the element offsets are expressed in the
 /// principal frame (origin at the centre of mass, axes along the principal axes), where the
 /// inertia tensor is diagonal.

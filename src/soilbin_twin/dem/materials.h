@@ -12,7 +12,7 @@ struct Material {
   std::string name;
   double density_kg_per_m3 = 2500.0;   ///< solids density [kg/m^3]
   double youngs_modulus_pa = 1.0e8;    ///< Young's modulus E [Pa]; enters only the Rayleigh step
-  double shear_modulus_pa = 4.0e7;     ///< shear modulus G [Pa]; Rayleigh step (PHYSICS.md 2)
+  double shear_modulus_pa = 4.0e7;     ///< shear modulus G [Pa]; Rayleigh step (docs/PHYSICS.md §2)
   double poisson_ratio = 0.25;         ///< Poisson ratio nu [-], [0, 0.5)
   /// Yield strength Y [Pa] for the hysteretic spring (K1 = 5 R* min(Y1, Y2)). +inf means
   /// "not given" (walls and tools in the paper): the partner's Y is used.
@@ -23,9 +23,9 @@ struct Material {
 
 /// Interaction parameters of an unordered material pair (paper Tables 2 and 3).
 struct PairParameters {
-  double restitution = 0.6;          ///< e in (0, 1]; sets K2 = K1 / e^2 (PHYSICS.md 1.1)
+  double restitution = 0.6;          ///< e in (0, 1]; sets K2 = K1 / e^2 (docs/PHYSICS.md §1.1)
   double static_friction = 0.5;      ///< Coulomb coefficient mu_s >= 0
-  double rolling_friction = 0.0;     ///< rolling coefficient mu_r >= 0 (PHYSICS.md 1.5)
+  double rolling_friction = 0.0;     ///< rolling coefficient mu_r >= 0 (docs/PHYSICS.md §1.5)
   double damping_factor = 0.0;       ///< fraction of critical damping of the dashpot(s), [0, 1]
   double stiffness_factor = 0.85;    ///< tangential stiffness k_t = stiffness_factor * K1, > 0
   double cohesion_energy_density_j_per_m3 = 0.0;  ///< linear cohesion k [J/m^3]: F = k A

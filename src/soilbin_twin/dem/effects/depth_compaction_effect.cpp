@@ -5,7 +5,7 @@
 // VP resistance climbing faster with depth than the uniform model). Form: an extra linear
 // cohesion between particles, F = -g (z_ref - z_c) A n for z_c < z_ref, with A = 4 pi R*
 // delta the area of the pair table's linear cohesion for particle pairs (EDEM original,
-// contact_law.h; PHYSICS.md 1.4), so g (z_ref - z_c) adds to the pair's energy density k,
+// contact_law.h; docs/PHYSICS.md §1.4), so g (z_ref - z_c) adds to the pair's energy density k,
 // z_c the contact point's height, z_ref the surface height and g the cohesion-energy-density
 // gradient [J/m^3 per m of depth]. A first version stiffened the contacts instead; a stiffer
 // contact overlaps less, so its linear cohesion fell and the bed swelled: the opposite sign

@@ -3,7 +3,7 @@
 // touching contact, v_n = v_rel . n the normal relative velocity (negative while the
 // contact closes), R* the effective radius, eta a viscosity-like coefficient [Pa s]. It is
 // the simplest form of the lubrication / pore-fluid drag of a moist soil (Goldman, Cox &
-// Brenner's squeeze-film force scales as mu R^2 v / h; here with h ~ R, PHYSICS.md 6.1
+// Brenner's squeeze-film force scales as mu R^2 v / h; here with h ~ R, docs/PHYSICS.md §6.1
 // "rate-dependent damping"). Signature: resistance that grows with the tool speed, so the
 // HP and sweep forces at 0.5 m/s rise while the slower vertical push changes less; the
 // sensor's drag grows too. eta = 0 is the baseline (the pair table's restitution damping).

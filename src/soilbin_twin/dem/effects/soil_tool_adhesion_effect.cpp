@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
 // Soil-tool adhesion: an attraction between particles and walls/tool meshes only, added on
 // top of the pair table's linear cohesion. Same form as EDEM Linear Cohesion
-// (PHYSICS.md 1.4): F = -k_a A n with A = 2 pi R delta (the inferred EDEM-original area at
+// (docs/PHYSICS.md §1.4): F = -k_a A n with A = 2 pi R delta (the inferred EDEM-original area at
 // a geometry contact, R the particle radius, delta the overlap), acting while overlapping.
-// PHYSICS.md 6.1 lists separate soil-tool adhesion as a candidate missing effect
+// docs/PHYSICS.md §6.1 lists separate soil-tool adhesion as a candidate missing effect
 // (signature: proportional to the tool contact area, vertical suction force).
 #include <cmath>
 
