@@ -13,7 +13,6 @@
 #include <cstdlib>
 #include <cstring>
 #include <unistd.h>
-#include <map>
 #include <optional>
 #include <iostream>
 #include <memory>
@@ -209,28 +208,6 @@ int compareCommand(const std::string& bag, const std::string& twin_path, const s
     std::printf("%-36s %14.5g %14.5g %10.2f  %-8s %s\n", x.name.c_str(), x.measured, x.simulated, x.error,
                 x.unit.c_str(), x.window.c_str());
   return 0;
-}
-
-/// --effect NAME:KEY=VALUE[,KEY=VALUE...] → an effect spec (checked against the registry).
-soilbin_twin::dem::EffectSpec parseEffect(const std::string& text) {
-  const auto colon = text.find(':');
-  std::map<std::string, double> params;
-  const std::string name = text.substr(0, colon);
-  if (colon != std::string::npos) {
-    std::string rest = text.substr(colon + 1);
-    while (!rest.empty()) {
-      const auto comma = rest.find(',');
-      const std::string kv = rest.substr(0, comma);
-      const auto eq = kv.find('=');
-      char* end = nullptr;
-      const double v = eq == std::string::npos ? 0.0 : std::strtod(kv.c_str() + eq + 1, &end);
-      if (eq == std::string::npos || end == kv.c_str() + eq + 1 || *end != '\0')
-        throw std::runtime_error("--effect '" + text + "': '" + kv + "' must be KEY=NUMBER");
-      params[kv.substr(0, eq)] = v;
-      rest = comma == std::string::npos ? "" : rest.substr(comma + 1);
-    }
-  }
-  return soilbin_twin::twin::makeEffectSpec(name, params);
 }
 
 void printProgress(const std::string& scenario, const soilbin_twin::twin::TwinProgress& p) {
@@ -490,7 +467,7 @@ int main(int argc, char** argv) {
       }
       soilbin_twin::twin::TwinModel model;
       if (*seed_opt) model.bed_seed = twin_seed;
-      for (const auto& e : twin_effects) model.effects.push_back(parseEffect(e));
+      for (const auto& e : twin_effects) model.effects.push_back(soilbin_twin::dem::parseEffectSpec(e));
       return twinSetCommand(twin_bag, twin_vertical, twin_set, twin_out, model);
     }
     if (cmd == "diagnose")

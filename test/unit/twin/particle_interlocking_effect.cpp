@@ -22,17 +22,18 @@ class ParticleInterlockingEffect : public ContactEffect {
   }
   void configure(const EffectValues& v, const MaterialTable& materials) override {
     dmu_ = v.at("friction_increase");
-    yield_pa_ = yieldStrengths(materials);
+    yield_ = PairYieldTable(materials);
   }
+  EffectContacts contacts() const override { return EffectContacts::kParticlePairs; }
   void accumulate(const ContactBatch& b, Eigen::Vector3d* force) const override {
     if (dmu_ == 0.0) return;
     for (size_t c = 0; c < b.size; ++c)
-      if (!b.geometry[c]) force[c] += kineticFriction(b, c, dmu_, yield_pa_);  // particle pairs only
+      if (!b.geometry[c]) force[c] += kineticFriction(b, c, dmu_, yield_);  // particle pairs only
   }
 
  private:
   double dmu_ = 0.0;
-  std::vector<double> yield_pa_;  // per material index [Pa]
+  PairYieldTable yield_;  // per material pair
 };
 
 }  // namespace

@@ -5,7 +5,7 @@
 // VP resistance climbing faster with depth than the uniform model). Form: an extra linear
 // cohesion between particles, F = -g (z_ref - z_c) A n for z_c < z_ref, with A = 4 pi R*
 // delta the area of the pair table's linear cohesion for particle pairs (EDEM original,
-// contact_law.h; PHYSICS.md 1.4), so g (z_ref - z_c) adds to the pair's energy density k,
+// contact_law.h; docs/PHYSICS.md §1.4), so g (z_ref - z_c) adds to the pair's energy density k,
 // z_c the contact point's height, z_ref the surface height and g the cohesion-energy-density
 // gradient [J/m^3 per m of depth]. A first version stiffened the contacts instead; a stiffer
 // contact overlaps less, so its linear cohesion fell and the bed swelled: the opposite sign
@@ -32,6 +32,7 @@ class DepthCompactionEffect : public ContactEffect {
     gradient_ = v.at("cohesion_gradient_j_per_m4");
     z_ref_ = v.at("reference_height_m");
   }
+  EffectContacts contacts() const override { return EffectContacts::kParticlePairs; }
   void accumulate(const ContactBatch& b, Eigen::Vector3d* force) const override {
     constexpr double kFourPi = 12.566370614359172;
     for (size_t c = 0; c < b.size; ++c) {
