@@ -23,10 +23,47 @@ std::string scalarText(const YAML::Node& n) {
   return "?";
 }
 
+/// Line of a node in its file (1-based), as yaml-cpp marks it.
+int lineOf(const YAML::Node& n) { return n.Mark().line + 1; }
+
+/// yaml-cpp keeps every entry of a map with a repeated key but `node[key]` finds only the
+/// first: a second value would be dropped without a word. Refuses any repeat, naming both
+/// lines.
+void refuseDuplicateKeys(const YAML::Node& node, const std::string& path, const std::string& file) {
+  if (node.IsMap()) {
+    std::vector<std::pair<std::string, int>> seen;
+    for (const auto& kv : node) {
+      const std::string k = kv.first.IsScalar() ? kv.first.Scalar() : "?";
+      const std::string p = path.empty() ? k : path + "." + k;
+      for (const auto& [other, line] : seen)
+        if (other == k)
+          throw ConfigError(file + ": key '" + p + "' appears twice (lines " + std::to_string(line) + " and " +
+                            std::to_string(lineOf(kv.first)) + "); remove one of them");
+      seen.emplace_back(k, lineOf(kv.first));
+      refuseDuplicateKeys(kv.second, p, file);
+    }
+  } else if (node.IsSequence()) {
+    for (std::size_t i = 0; i < node.size(); ++i)
+      refuseDuplicateKeys(node[i], path + "[" + std::to_string(i) + "]", file);
+  }
+}
+
+/// A scalar as a number into `v`; false when it is not one. Non-finite values (.inf, .nan) are
+/// numbers to YAML but never a setting: reported by the callers as not finite.
+bool toDouble(const YAML::Node& n, double& v) {
+  if (!n.IsScalar()) return false;
+  try {
+    v = n.as<double>();
+  } catch (const YAML::Exception&) {
+    return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 bool Range::contains(double v) const {
-  if (std::isnan(v)) return false;
+  if (!std::isfinite(v)) return false;  // a setting is always a finite number
   if (min_exclusive ? !(v > min) : !(v >= min)) return false;
   if (max_exclusive ? !(v < max) : !(v <= max)) return false;
   return true;
@@ -60,6 +97,7 @@ ConfigNode ConfigNode::loadString(const std::string& yaml_text, const std::strin
   if (!root.IsMap())
     throw ConfigError(source_name + ": the top level must be a map of keys, found " +
                       scalarText(root));
+  refuseDuplicateKeys(root, "", source_name);
   auto state = std::make_shared<State>();
   state->file = source_name;
   return ConfigNode(root, state, "");
@@ -88,16 +126,10 @@ YAML::Node ConfigNode::get(const std::string& key) const {
 double ConfigNode::number(const std::string& key, const Range& range) const {
   YAML::Node n = get(key);
   double v = 0.0;
-  bool ok = n.IsScalar();
-  if (ok) {
-    try {
-      v = n.as<double>();
-    } catch (const YAML::Exception&) {
-      ok = false;
-    }
-  }
-  if (!ok) throw error(key, "= " + scalarText(n) + " is not a number; allowed range " +
-                                range.describe());
+  if (!toDouble(n, v))
+    throw error(key, "= " + scalarText(n) + " is not a number; allowed range " + range.describe());
+  if (!std::isfinite(v))
+    throw error(key, "= " + scalarText(n) + " is not a finite number; allowed range " + range.describe());
   if (!range.contains(v))
     throw error(key, "= " + formatNumber(v) + " is out of the allowed range " + range.describe());
   return v;
@@ -171,16 +203,29 @@ std::vector<double> ConfigNode::numbers(const std::string& key, int size,
   std::vector<double> out;
   for (std::size_t i = 0; i < n.size(); ++i) {
     double v = 0.0;
-    try {
-      v = n[i].as<double>();
-    } catch (const YAML::Exception&) {
+    if (!toDouble(n[i], v))
       throw error(key, "entry " + std::to_string(i) + " = " + scalarText(n[i]) +
                            " is not a number");
-    }
+    if (!std::isfinite(v))
+      throw error(key, "entry " + std::to_string(i) + " = " + scalarText(n[i]) +
+                           " is not a finite number; allowed range " + range.describe());
     if (!range.contains(v))
       throw error(key, "entry " + std::to_string(i) + " = " + formatNumber(v) +
                            " is out of the allowed range " + range.describe());
     out.push_back(v);
+  }
+  return out;
+}
+
+std::vector<std::string> ConfigNode::texts(const std::string& key) const {
+  YAML::Node n = get(key);
+  if (!n.IsSequence()) throw error(key, "= " + scalarText(n) + " is not a list of text values");
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    if (!n[i].IsScalar())
+      throw error(key, "entry " + std::to_string(i) + " = " + scalarText(n[i]) + " (line " +
+                           std::to_string(lineOf(n[i])) + ") is not a text value");
+    out.push_back(n[i].Scalar());
   }
   return out;
 }

@@ -23,7 +23,8 @@ class ConfigError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// Closed interval [min, max] used to validate numbers read from a config file.
+/// Closed interval [min, max] used to validate numbers read from a config file. Only finite
+/// numbers are ever contained: .inf and .nan are refused even where a bound is infinite.
 struct Range {
   double min = -std::numeric_limits<double>::infinity();
   double max = std::numeric_limits<double>::infinity();
@@ -52,8 +53,8 @@ struct Range {
 /// ```
 class ConfigNode {
  public:
-  /// Parse a YAML file; throws ConfigError if it is missing or not valid YAML, or if
-  /// its root is not a map.
+  /// Parse a YAML file; throws ConfigError if it is missing or not valid YAML, if its
+  /// root is not a map, or if a map repeats a key (naming the key and both lines).
   static ConfigNode loadFile(const std::string& path);
   /// Parse YAML text; `source_name` stands for the file name in messages.
   static ConfigNode loadString(const std::string& yaml_text, const std::string& source_name);
@@ -77,6 +78,9 @@ class ConfigNode {
                      const std::vector<std::string>& allowed) const;
   /// Required list of numbers; `size` < 0 accepts any length.
   std::vector<double> numbers(const std::string& key, int size, const Range& range) const;
+  /// Required list of text values (a map or a nested list among them is an error naming
+  /// the entry and its line).
+  std::vector<std::string> texts(const std::string& key) const;
 
   /// Required child map.
   ConfigNode child(const std::string& key) const;

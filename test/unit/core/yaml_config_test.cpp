@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "soilbin_twin/core/yaml_config.h"
 
 namespace soilbin_twin::core {
@@ -75,11 +77,46 @@ TEST(ConfigNode, BadFilesAreClearErrors) {
   EXPECT_NE(errorOf([] { parse("- 1\n- 2\n"); }).find("must be a map"), std::string::npos);
 }
 
+TEST(ConfigNode, DuplicateKeysAreRefusedNamingTheKeyAndBothLines) {
+  // yaml-cpp itself keeps both entries and node[key] finds the first: the second would be lost.
+  const auto msg = errorOf([] { parse("cart:\n  speed_mps: 0.5\n  depth_m: 0.2\n  speed_mps: 0.9\n"); });
+  EXPECT_NE(msg.find("test.yaml"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("'cart.speed_mps' appears twice (lines 2 and 4)"), std::string::npos) << msg;
+  EXPECT_NE(errorOf([] { parse("a: 1\nb: 2\na: 3\n"); }).find("'a' appears twice"), std::string::npos);
+  EXPECT_NE(errorOf([] { parse("l:\n  - {k: 1, k: 2}\n"); }).find("'l[0].k' appears twice"), std::string::npos);
+  EXPECT_NO_THROW(parse("a: {k: 1}\nb: {k: 1}\n"));  // the same key in two maps is no repeat
+}
+
+TEST(ConfigNode, NonFiniteNumbersAreRefusedWhereverANumberIsRead) {
+  auto root = parse("a: .inf\nb: -.inf\nc: .nan\nd: [1, .inf]\ne: .Inf\n");
+  for (const auto* key : {"a", "b", "c", "e"}) {
+    const auto msg = errorOf([&] { root.number(key, Range::any()); });
+    EXPECT_NE(msg.find(std::string("test.yaml: key '") + key + "'"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("is not a finite number"), std::string::npos) << msg;
+  }
+  EXPECT_NE(errorOf([&] { root.number("a", Range::positive()); }).find("= '.inf' is not a finite number; allowed range (0, inf)"),
+            std::string::npos);
+  EXPECT_NE(errorOf([&] { root.number("a", 1.0, Range::positive()); }).find("not a finite"), std::string::npos);
+  EXPECT_NE(errorOf([&] { root.numbers("d", 2, Range::any()); }).find("entry 1 = '.inf' is not a finite number"),
+            std::string::npos);
+  EXPECT_NE(errorOf([&] { root.integer("a", Range::any()); }).find("not a finite"), std::string::npos);
+}
+
+TEST(ConfigNode, AListOfTextsNamesAnEntryOfTheWrongType) {
+  auto root = parse("m: [a.stl, b.stl]\nn: [a.stl, {file: b.stl}]\no: {file: a.stl}\n");
+  EXPECT_EQ(root.texts("m"), (std::vector<std::string>{"a.stl", "b.stl"}));
+  const auto msg = errorOf([&] { root.texts("n"); });
+  EXPECT_NE(msg.find("test.yaml: key 'n' entry 1 = a map (line 2) is not a text value"), std::string::npos) << msg;
+  EXPECT_NE(errorOf([&] { root.texts("o"); }).find("key 'o' = a map is not a list"), std::string::npos);
+}
+
 TEST(Range, DescribesOpenAndClosedEnds) {
   EXPECT_EQ(Range::closed(0, 1).describe(), "[0, 1]");
   EXPECT_EQ(Range::positive().describe(), "(0, inf)");
   EXPECT_FALSE(Range::positive().contains(0.0));
   EXPECT_FALSE(Range::any().contains(std::nan("")));
+  EXPECT_FALSE(Range::positive().contains(std::numeric_limits<double>::infinity()));
+  EXPECT_FALSE(Range::any().contains(-std::numeric_limits<double>::infinity()));
 }
 
 }  // namespace
