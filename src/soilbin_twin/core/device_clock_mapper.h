@@ -39,6 +39,10 @@ class DeviceClockMapper {
   /// Map without updating (e.g. for a sample that is flagged bad) [s].
   double map(int64_t device_time_us) const;
 
+  /// The device restarted (its clock starts again): the next sample starts a new estimate.
+  /// Not counted as a clock jump.
+  void restart() { initialised_ = false; }
+
   bool initialised() const { return initialised_; }
   double offsetS() const { return offset_s_; }
   int clockJumps() const { return clock_jumps_; }

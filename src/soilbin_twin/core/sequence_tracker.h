@@ -28,13 +28,20 @@ class SequenceTracker {
   uint64_t duplicates() const { return duplicates_; }
   uint64_t outOfOrder() const { return out_of_order_; }
   void reset() { *this = SequenceTracker(); }
+  /// The sender restarted (a new boot id): its numbers start again, so the next sample is
+  /// a first one. The counts so far are kept; `restarts()` counts the calls.
+  void restart() {
+    started_ = false;
+    ++restarts_;
+  }
+  uint64_t restarts() const { return restarts_; }
 
  private:
   static constexpr uint32_t kHistory = 4096;  // how far back duplicates are recognised
   bool started_ = false;
   uint32_t newest_ = 0;
   std::bitset<kHistory> seen_;  // seen_[s % kHistory] for s in (newest_ - kHistory, newest_]
-  uint64_t received_ = 0, gaps_ = 0, lost_ = 0, duplicates_ = 0, out_of_order_ = 0;
+  uint64_t received_ = 0, gaps_ = 0, lost_ = 0, duplicates_ = 0, out_of_order_ = 0, restarts_ = 0;
 };
 
 }  // namespace soilbin_twin::core

@@ -6,6 +6,7 @@
 #include <cstring>
 #include <cmath>
 #include <memory>
+#include <random>
 #include <stdexcept>
 
 namespace soilbin_twin::drivers {
@@ -13,6 +14,15 @@ namespace soilbin_twin::drivers {
 double wallTimeS() {
   using namespace std::chrono;
   return duration<double>(system_clock::now().time_since_epoch()).count();
+}
+
+int64_t newBootId() {
+  std::random_device device;
+  std::mt19937_64 mix((static_cast<uint64_t>(device()) << 32) ^ device() ^
+                      static_cast<uint64_t>(std::chrono::steady_clock::now().time_since_epoch().count()));
+  int64_t id = 0;
+  while (id == 0) id = static_cast<int64_t>(mix() >> 1);  // positive: readable in logs
+  return id;
 }
 
 LcmDaq::LcmDaq(const std::string& url) : url_(url), clock_(&wallTimeS), lcm_(url) {
@@ -23,23 +33,55 @@ LcmDaq::LcmDaq(const std::string& url) : url_(url), clock_(&wallTimeS), lcm_(url
         "lcm_url)");
 }
 
-namespace {
-// LCM 1.3.1 has no std::function subscriptions: adapt through a handler object.
+// LCM has no std::function subscriptions: adapt through a handler object. The raw handler
+// decodes the packet itself, so that one that does not decode is counted, not printed.
 template <typename Msg>
-struct CallbackHandler {
+struct DecodingHandler {
   std::function<void(const Msg&, double)> callback;
-  const LcmDaq::HostClock* clock;
-  void handle(const lcm::ReceiveBuffer*, const std::string&, const Msg* msg) {
-    callback(*msg, (*clock)());
+  LcmDaq* daq;
+  void handle(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
+    Msg msg;
+    if (msg.decode(rbuf->data, 0, rbuf->data_size) < 0) {
+      daq->countUndecodable(channel, rbuf->data_size);
+      return;
+    }
+    callback(msg, daq->clock_());
   }
 };
-}  // namespace
 
 template <typename Msg>
 void LcmDaq::subscribe(const char* channel, std::function<void(const Msg&, double)> cb) {
-  auto handler = std::make_shared<CallbackHandler<Msg>>(CallbackHandler<Msg>{std::move(cb), &clock_});
-  lcm_.subscribe(channel, &CallbackHandler<Msg>::handle, handler.get());
+  auto handler = std::make_shared<DecodingHandler<Msg>>(DecodingHandler<Msg>{std::move(cb), this});
+  lcm_.subscribe(channel, &DecodingHandler<Msg>::handle, handler.get());
   handlers_.push_back(handler);
+  std::lock_guard<std::mutex> lock(undecodable_mutex_);
+  undecodable_.emplace(channel, 0);
+}
+
+void LcmDaq::countUndecodable(const std::string& channel, std::size_t bytes) {
+  uint64_t count = 0;
+  {
+    std::lock_guard<std::mutex> lock(undecodable_mutex_);
+    count = ++undecodable_[channel];
+  }
+  if (on_undecodable_) on_undecodable_(channel, bytes, count);
+}
+
+void LcmDaq::onUndecodable(std::function<void(const std::string&, std::size_t, uint64_t)> cb) {
+  on_undecodable_ = std::move(cb);
+}
+
+uint64_t LcmDaq::undecodable(const std::string& channel) const {
+  std::lock_guard<std::mutex> lock(undecodable_mutex_);
+  const auto it = undecodable_.find(channel);
+  return it == undecodable_.end() ? 0 : it->second;
+}
+
+uint64_t LcmDaq::undecodableTotal() const {
+  std::lock_guard<std::mutex> lock(undecodable_mutex_);
+  uint64_t n = 0;
+  for (const auto& [channel, count] : undecodable_) n += count;
+  return n;
 }
 
 void LcmDaq::onGauge(std::function<void(const soilbin_lcm::strain_gauge_sample_t&, double)> cb) {
@@ -83,6 +125,9 @@ void LcmDaq::writeHostHeartbeat(const soilbin_lcm::heartbeat_t& m) {
 }
 void LcmDaq::writeDaqHeartbeat(const soilbin_lcm::heartbeat_t& m) {
   lcm_.publish(LcmChannels::kHeartbeatDaq, &m);
+}
+void LcmDaq::writeRaw(const std::string& channel, const void* data, std::size_t size) {
+  lcm_.publish(channel, data, static_cast<unsigned int>(size));
 }
 
 }  // namespace soilbin_twin::drivers

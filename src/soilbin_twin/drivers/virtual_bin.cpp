@@ -10,11 +10,12 @@ constexpr double kStepS = 1.0e-3;  // emulation step [s]
 const Eigen::Vector3d kGravity(0.0, 0.0, -9.80665);
 }  // namespace
 
-VirtualBin::VirtualBin(const DaqConfig& config, core::TruthRun truth)
+VirtualBin::VirtualBin(const DaqConfig& config, core::TruthRun truth, int64_t boot_id)
     : config_(config),
       truth_(std::move(truth)),
       cart_(config.cart, config.seed * 7919 + 1),
-      imu_(config.imu, config.seed * 7919 + 2) {
+      imu_(config.imu, config.seed * 7919 + 2),
+      boot_id_(boot_id) {
   for (int ch = 0; ch < 3; ++ch)
     gauges_[ch] = std::make_unique<sensors::StrainGaugeModel>(config.gauges[ch],
                                                               config.seed * 7919 + 10 + ch);
@@ -41,9 +42,21 @@ Eigen::Quaterniond VirtualBin::sensorOrientationAt(double x_m) const {
   return truth_.hasSensor() ? truth_.sensorOrientation(x_m) : Eigen::Quaterniond::Identity();
 }
 
-void VirtualBin::hostHeartbeat(double now_s) { last_heartbeat_s_ = now_s; }
+void VirtualBin::noteHost(int64_t host_boot_id) {
+  if (host_seen_ && host_boot_id == host_boot_id_) return;
+  if (host_seen_) ++host_restarts_;  // a restarted host: its sequence starts again
+  host_seen_ = true;
+  host_boot_id_ = host_boot_id;
+  last_command_sequence_ = -1;
+}
+
+void VirtualBin::hostHeartbeat(double now_s, int64_t host_boot_id) {
+  noteHost(host_boot_id);
+  last_heartbeat_s_ = now_s;
+}
 
 void VirtualBin::command(const soilbin_lcm::cart_command_t& cmd, double now_s) {
+  noteHost(cmd.boot_id);
   if (cmd.sequence <= last_command_sequence_) return;  // repeat of an old command
   last_command_sequence_ = cmd.sequence;
   using C = soilbin_lcm::cart_command_t;
@@ -180,6 +193,7 @@ void VirtualBin::emitImu(DaqSink& sink) {
     s.mag_counts[i] = raw.mag_counts[i];
   }
   s.flags = static_cast<int8_t>(raw.flags);
+  s.boot_id = boot_id_;
   sink.imu(s);
 }
 
@@ -223,6 +237,7 @@ void VirtualBin::step(DaqSink& sink) {
       g.sequence = static_cast<int32_t>(gauge_sequence_[ch]++);
       g.channel = static_cast<int8_t>(ch);
       g.raw_counts = gauges_[ch]->measure(forces[ch]);
+      g.boot_id = boot_id_;
       sink.gauge(g);
     }
   }
@@ -256,6 +271,10 @@ void VirtualBin::step(DaqSink& sink) {
     s.pass_id = pass_id_;
     s.tool = tool_;
     s.vp_point = static_cast<int8_t>(vp_running_ && vp_stage_ == VpStage::kPush ? vp_index_ : -1);
+    s.boot_id = boot_id_;
+    s.host_boot_id = host_boot_id_;
+    s.host_restarts = host_restarts_;
+    s.undecodable_packets = static_cast<int64_t>(undecodable_packets_);
     sink.cartState(s);
   }
   if (every(config_.heartbeat_rate_hz)) {
@@ -263,6 +282,7 @@ void VirtualBin::step(DaqSink& sink) {
     hb.time_us = deviceTimeUs(sim_time_s_);
     hb.sequence = static_cast<int32_t>(heartbeat_sequence_++);
     hb.source = "virtual_bin";
+    hb.boot_id = boot_id_;
     sink.heartbeat(hb);
   }
 }

@@ -41,13 +41,23 @@ class DaqSink {
 /// Time: `advance(now_s)` runs the emulation in 1 ms steps up to `now_s` (host seconds
 /// since construction, any origin). Device timestamps run on a DAQ clock with an offset
 /// and a drift (DaqConfig) so that the drivers' clock mapping is exercised.
+///
+/// Restarts: every message carries `boot_id` (one per VirtualBin), so the drivers see a
+/// restarted DAQ. A command or heartbeat with a host boot id other than the last one is a
+/// restarted (or another) host driver: its command sequence is followed from its start
+/// (the old host's count no longer applies) and the change is counted (`hostRestarts()`,
+/// and `host_restarts` of the cart state).
 class VirtualBin {
  public:
-  VirtualBin(const DaqConfig& config, core::TruthRun truth);
+  VirtualBin(const DaqConfig& config, core::TruthRun truth, int64_t boot_id = 1);
 
   void command(const soilbin_lcm::cart_command_t& cmd, double now_s);
-  void hostHeartbeat(double now_s);
+  /// A host heartbeat at `now_s` from the host started as `host_boot_id`.
+  void hostHeartbeat(double now_s, int64_t host_boot_id = 0);
   void advance(double now_s, DaqSink& sink);
+  /// Packets on the command and heartbeat channels that did not decode (reported in the
+  /// cart state; the LCM program sets it from LcmDaq).
+  void setUndecodablePackets(uint64_t n) { undecodable_packets_ = n; }
 
   const sensors::CartMotion& cart() const { return cart_; }
   double simTimeS() const { return sim_time_s_; }
@@ -55,6 +65,10 @@ class VirtualBin {
   bool estopLatched() const { return estop_; }
   /// Commands refused by the DAQ itself (outside its limits, or no host heartbeat).
   int refusedCommands() const { return refused_commands_; }
+  int64_t bootId() const { return boot_id_; }
+  /// Times a new host boot id replaced the previous one.
+  int hostRestarts() const { return host_restarts_; }
+  int64_t hostBootId() const { return host_boot_id_; }
 
  private:
   void step(DaqSink& sink);
@@ -63,6 +77,7 @@ class VirtualBin {
   int64_t deviceTimeUs(double sim_s) const;
   Eigen::Vector3d sensorPositionAt(double x_m) const;
   Eigen::Quaterniond sensorOrientationAt(double x_m) const;
+  void noteHost(int64_t host_boot_id);
 
   DaqConfig config_;
   core::TruthRun truth_;
@@ -75,7 +90,12 @@ class VirtualBin {
   int64_t next_imu_index_ = 0;
   std::array<uint32_t, 3> gauge_sequence_{};
   uint32_t state_sequence_ = 0, heartbeat_sequence_ = 0;
-  int32_t last_command_sequence_ = -1;
+  int32_t last_command_sequence_ = -1;  // of the host `host_boot_id_`
+  int64_t boot_id_ = 1;
+  int64_t host_boot_id_ = 0;
+  bool host_seen_ = false;
+  int host_restarts_ = 0;
+  uint64_t undecodable_packets_ = 0;
   int pass_id_ = 0;
   int refused_commands_ = 0;
   bool estop_ = false;

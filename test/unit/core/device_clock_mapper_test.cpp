@@ -51,6 +51,17 @@ TEST(DeviceClockMapper, RestartsAfterAConfirmedClockJump) {
   EXPECT_LT(last_error, 3e-3);
 }
 
+TEST(DeviceClockMapper, ARestartedDeviceIsMappedFromItsFirstSampleWithoutAJump) {
+  DeviceClockMapper mapper;
+  Stream s;
+  for (int k = 0; k < 500; ++k) mapper.update(s.deviceUs(0.01 * k), 0.01 * k + s.delay(k));
+  s.offset_s = 5.0;  // the DAQ restarted, and said so (a new boot id)
+  mapper.restart();
+  const double t = 5.0;
+  EXPECT_NEAR(mapper.update(s.deviceUs(t), t + 1e-3), t, 2e-3);  // no samples held back
+  EXPECT_EQ(mapper.clockJumps(), 0);
+}
+
 TEST(DeviceClockMapper, SingleOutlierIsNotAJump) {
   DeviceClockMapper mapper;
   Stream s;

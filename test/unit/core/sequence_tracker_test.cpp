@@ -42,5 +42,19 @@ TEST(SequenceTracker, LongGapForgetsHistory) {
   EXPECT_EQ(t.update(1), SequenceStatus::kOutOfOrder);  // too old to know: counted as late
 }
 
+TEST(SequenceTracker, ARestartedSenderIsFollowedFromItsFirstNumberAndTheCountsAreKept) {
+  SequenceTracker t;
+  for (uint32_t k = 1000; k < 1010; ++k) t.update(k);
+  t.update(1012);  // one gap before the restart
+  // Without restart() every number of the new sender would be "late" and dropped.
+  EXPECT_EQ(t.update(0), SequenceStatus::kOutOfOrder);
+  t.restart();
+  EXPECT_EQ(t.update(1), SequenceStatus::kFirst);
+  EXPECT_EQ(t.update(2), SequenceStatus::kInOrder);
+  EXPECT_EQ(t.restarts(), 1u);
+  EXPECT_EQ(t.gaps(), 1u);
+  EXPECT_EQ(t.received(), 14u);
+}
+
 }  // namespace
 }  // namespace soilbin_twin::core

@@ -56,10 +56,11 @@ soilbin_lcm::cart_command_t simple(int seq, int8_t command) {
   return c;
 }
 
-// Run with a host heartbeat every 0.2 s until `until_s` (or while `keep_alive` says so).
-void run(VirtualBin& bin, RecordingSink& sink, double from_s, double until_s, bool heartbeat = true) {
+// Run with a host heartbeat (of the host `host_boot_id`) every 0.2 s until `until_s`.
+void run(VirtualBin& bin, RecordingSink& sink, double from_s, double until_s, bool heartbeat = true,
+         int64_t host_boot_id = 0) {
   for (double t = from_s; t < until_s - 1e-9; t += 0.01) {
-    if (heartbeat && std::fmod(t + 1e-9, 0.2) < 0.01) bin.hostHeartbeat(t);
+    if (heartbeat && std::fmod(t + 1e-9, 0.2) < 0.01) bin.hostHeartbeat(t, host_boot_id);
     bin.advance(t + 0.01, sink);
   }
 }
@@ -182,6 +183,35 @@ TEST(VirtualBin, RefusesStartsWithoutHeartbeatOrOutsideLimitsAndIgnoresRepeats) 
   bin.command(start(4), 0.0);
   bin.command(start(4), 0.0);  // a repeated sequence number is not a second command
   EXPECT_EQ(bin.passId(), 1);
+}
+
+TEST(VirtualBin, ARestartedHostDriverIsFollowedFromItsFirstCommand) {
+  VirtualBin bin(shippedConfig(), core::makeAnalyticTruthRun(), /*boot_id=*/77);
+  RecordingSink sink;
+  auto from = [](soilbin_lcm::cart_command_t c, int64_t host) {
+    c.boot_id = host;
+    return c;
+  };
+  bin.hostHeartbeat(0.0, 11);
+  bin.command(from(start(1, "hp", 0.5, 0.5), 11), 0.0);
+  run(bin, sink, 0.0, 3.0, true, 11);
+  ASSERT_EQ(bin.passId(), 1);
+  for (int seq = 2; seq <= 4; ++seq) bin.command(from(simple(seq, soilbin_lcm::cart_command_t::STOP), 11), 3.0);
+  // The driver restarts: its count starts again at 1, below the old driver's 4.
+  bin.hostHeartbeat(3.0, 22);
+  EXPECT_EQ(bin.hostRestarts(), 1);
+  bin.command(from(start(1, "hp", 0.5, 0.5), 22), 3.0);
+  EXPECT_EQ(bin.passId(), 2) << "the new driver's first command was taken for a repeat";
+  bin.command(from(start(1, "hp", 0.5, 0.5), 22), 3.0);  // its own repeats are still repeats
+  run(bin, sink, 3.0, 3.1, true, 22);
+  EXPECT_EQ(bin.passId(), 2);
+  EXPECT_EQ(bin.refusedCommands(), 0);
+  const auto& s = sink.states.back();
+  EXPECT_EQ(s.host_restarts, 1);
+  EXPECT_EQ(s.host_boot_id, 22);
+  EXPECT_EQ(s.boot_id, 77);
+  EXPECT_EQ(sink.gauges.back().boot_id, 77);
+  EXPECT_EQ(sink.imus.back().boot_id, 77);
 }
 
 TEST(VirtualBin, VerticalPassPushesAtEveryPointAndMeasuresForceVsDepth) {
