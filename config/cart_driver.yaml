@@ -8,3 +8,6 @@ cart_driver:
   sweep_offset_m: [0.0, -0.35, 0.0]
   vp_cone_offset_m: [0.0, 0.35, 0.0]
   diagnostics_period_s: 1.0
+  stale_after_s: 0.5            # no cart state this long: /diagnostics ERROR at once, [0.05, 10]
+  daq_lost_after_s: 1.0         # no cart state this long: the DAQ is lost, a pass in progress ends with
+                                # END(daq_lost) and STOP is sent, [stale_after_s, 30]

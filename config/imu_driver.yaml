@@ -6,3 +6,4 @@ imu_driver:
   accel_variance_diagonal_m2_per_s4: [1.7e-4, 1.7e-4, 1.7e-4]
   gyro_variance_diagonal_rad2_per_s2: [4.5e-6, 4.5e-6, 4.5e-6]
   diagnostics_period_s: 1.0
+  stale_after_s: 0.5           # no sample this long: the stream is stale, /diagnostics ERROR at once, [0.05, 10]

@@ -5,7 +5,7 @@ include_directories(${catkin_INCLUDE_DIRS} ${CATKIN_DEVEL_PREFIX}/include)
 
 set(_bridge ${PROJECT_SOURCE_DIR}/src/soilbin_twin/bridge)
 add_library(soilbin_bridge
-  ${_bridge}/params.cpp ${_bridge}/stream_health.cpp ${_bridge}/gauge_driver_node.cpp
+  ${_bridge}/params.cpp ${_bridge}/stream_health.cpp ${_bridge}/driver_link.cpp ${_bridge}/gauge_driver_node.cpp
   ${_bridge}/imu_driver_node.cpp ${_bridge}/cart_driver_node.cpp ${_bridge}/pass_recorder_node.cpp
   ${_bridge}/pass_bag.cpp ${_bridge}/msg_conversion.cpp ${_bridge}/fusion_node.cpp
   ${_bridge}/truth_publisher_node.cpp)
@@ -57,7 +57,7 @@ add_executable(make_truth_run src/offline/make_truth_run.cpp)
 target_link_libraries(make_truth_run soilbin_core)
 
 soilbin_add_unit_test(bridge_tests
-  SOURCES test/unit/bridge/config_files_test.cpp
+  SOURCES test/unit/bridge/config_files_test.cpp test/unit/bridge/stream_health_test.cpp
   LIBS soilbin_bridge)
 # The twin node's core functions and markers, without a ROS master.
 soilbin_add_unit_test(bridge_twin_tests

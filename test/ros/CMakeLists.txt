@@ -18,6 +18,10 @@ endfunction()
 soilbin_add_rostest(chain_test chain.test)
 soilbin_add_rostest(record_replay_test record_replay.test)
 soilbin_add_rostest(recorder_final_rest_test recorder_final_rest.test)
+# Faults of the live link: garbage packets, the DAQ killed mid-pass and restarted, the cart
+# driver restarted (the test starts and kills the programs itself).
+soilbin_add_rostest(fault_injection_test fault_injection.test)
+add_dependencies(tests virtual_bin run_pass cart_driver_node gauge_driver_node imu_driver_node pass_recorder_node)
 
 # Late sensor motion through the whole chain (record_passes.sh runs itself in the namespace),
 # then the fused trajectory against the truth run (chain_fusion_check).

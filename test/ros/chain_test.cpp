@@ -17,6 +17,7 @@
 #include <soilbin_twin/RunEvent.h>
 #include <soilbin_twin/RunPass.h>
 
+#include "ros_test_util.h"
 #include "soilbin_twin/core/truth_run.h"
 
 namespace {
@@ -203,10 +204,7 @@ TEST(Chain, EstopStopsThePassAndLatchesUntilReset) {
 
 }  // namespace
 
-template <typename Msg, typename F>
-ros::Subscriber sub(ros::NodeHandle& nh, const std::string& topic, F f) {
-  return nh.subscribe<Msg>(topic, 1000, boost::function<void(const typename Msg::ConstPtr&)>(f));
-}
+using soilbin_twin::rostest_util::subscribe;
 
 int main(int argc, char** argv) {
   testing::InitGoogleTest(&argc, argv);
@@ -214,30 +212,30 @@ int main(int argc, char** argv) {
   ros::NodeHandle nh;
   Recorder r;
   rec = &r;
-  auto s1 = sub<soilbin_twin::RunEvent>(nh, "/run/events", [](const soilbin_twin::RunEvent::ConstPtr& e) {
+  auto s1 = subscribe<soilbin_twin::RunEvent>(nh, "/run/events", [](const soilbin_twin::RunEvent::ConstPtr& e) {
     std::lock_guard<std::mutex> l(rec->m);
     rec->events.push_back(*e);
     if (e->type == soilbin_twin::RunEvent::END) rec->fusion_paths_at_end = rec->fusion_paths;
   });
-  auto s2 = sub<soilbin_twin::PenetrationResistance>(nh, "/hp/cone/resistance", [](const soilbin_twin::PenetrationResistance::ConstPtr& m) {
+  auto s2 = subscribe<soilbin_twin::PenetrationResistance>(nh, "/hp/cone/resistance", [](const soilbin_twin::PenetrationResistance::ConstPtr& m) {
         std::lock_guard<std::mutex> l(rec->m);
         rec->hp.push_back(*m);
       });
-  auto s3 = sub<soilbin_twin::CartState>(nh, "/cart/state", [](const soilbin_twin::CartState::ConstPtr& m) {
+  auto s3 = subscribe<soilbin_twin::CartState>(nh, "/cart/state", [](const soilbin_twin::CartState::ConstPtr& m) {
     rec->cart_count.add(m->header.stamp);
     std::lock_guard<std::mutex> l(rec->m);
     rec->cart.push_back(*m);
   });
-  auto s4 = sub<sensor_msgs::Imu>(nh, "/sensor/imu/data_raw", [](const sensor_msgs::Imu::ConstPtr& m) {
+  auto s4 = subscribe<sensor_msgs::Imu>(nh, "/sensor/imu/data_raw", [](const sensor_msgs::Imu::ConstPtr& m) {
     rec->imu_count.add(m->header.stamp);
     std::lock_guard<std::mutex> l(rec->m);
     if (rec->imu.size() > 100) rec->imu.clear();
     rec->imu.push_back(*m);
   });
-  auto s5 = sub<geometry_msgs::WrenchStamped>(nh, "/hp/cone/force", [](const geometry_msgs::WrenchStamped::ConstPtr& m) { rec->hp_force.add(m->header.stamp); });
-  auto s6 = sub<geometry_msgs::WrenchStamped>(nh, "/sweep/force", [](const geometry_msgs::WrenchStamped::ConstPtr& m) { rec->sweep_force.add(m->header.stamp); });
-  auto s7 = sub<geometry_msgs::WrenchStamped>(nh, "/vp/force", [](const geometry_msgs::WrenchStamped::ConstPtr& m) { rec->vp_force.add(m->header.stamp); });
-  auto s8 = sub<nav_msgs::Path>(nh, "/fusion/path", [](const nav_msgs::Path::ConstPtr& m) {
+  auto s5 = subscribe<geometry_msgs::WrenchStamped>(nh, "/hp/cone/force", [](const geometry_msgs::WrenchStamped::ConstPtr& m) { rec->hp_force.add(m->header.stamp); });
+  auto s6 = subscribe<geometry_msgs::WrenchStamped>(nh, "/sweep/force", [](const geometry_msgs::WrenchStamped::ConstPtr& m) { rec->sweep_force.add(m->header.stamp); });
+  auto s7 = subscribe<geometry_msgs::WrenchStamped>(nh, "/vp/force", [](const geometry_msgs::WrenchStamped::ConstPtr& m) { rec->vp_force.add(m->header.stamp); });
+  auto s8 = subscribe<nav_msgs::Path>(nh, "/fusion/path", [](const nav_msgs::Path::ConstPtr& m) {
     std::lock_guard<std::mutex> l(rec->m);
     rec->fusion_path = *m;
     ++rec->fusion_paths;

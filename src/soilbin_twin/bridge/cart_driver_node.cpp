@@ -1,10 +1,11 @@
 // SPDX-License-Identifier: MIT
 #include "soilbin_twin/bridge/cart_driver_node.h"
 
-#include <diagnostic_msgs/DiagnosticArray.h>
+#include <diagnostic_msgs/KeyValue.h>
 #include <geometry_msgs/TransformStamped.h>
 
 #include <chrono>
+#include <cstdio>
 
 #include <soilbin_twin/RunEvent.h>
 
@@ -16,15 +17,16 @@ CartDriverNode::CartDriverNode(ros::NodeHandle nh, ros::NodeHandle pnh)
     : nh_(nh),
       daq_(drivers::DaqConfig::loadFile(requiredParam(pnh, "daq_config"))),
       params_(CartDriverParams::loadFile(requiredParam(pnh, "node_config"))),
-      health_("cart", daq_.clock) {
+      boot_id_(drivers::newBootId()),
+      link_(nh_, pnh,
+            {"cart", drivers::LcmChannels::kCartState, daq_.clock, params_.stale_after_s, params_.diagnostics_period_s},
+            mutex_) {
   state_pub_ = nh_.advertise<CartState>("state", 100);
   // latched: a node that starts during a pass still learns of the pass in progress
   event_pub_ = ros::NodeHandle().advertise<RunEvent>("/run/events", 20, /*latch=*/true);
-  diag_pub_ = ros::NodeHandle().advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 10);
-  std::string url = drivers::kDefaultLcmUrl;
-  pnh.param("lcm_url", url, url);
-  daq_io_ = std::make_unique<drivers::LcmDaq>(url);
-  daq_io_->onCartState([this](const soilbin_lcm::cart_state_t& s, double t) { onState(s, t); });
+  link_.daq().onCartState([this](const soilbin_lcm::cart_state_t& s, double t) { onState(s, t); });
+  link_.onTick = [this](double now_s) { checkDaq(now_s); };
+  link_.moreStatus = [this](std::vector<diagnostic_msgs::DiagnosticStatus>& out) { linkStatus(out); };
   run_srv_ = nh_.advertiseService("run_pass", &CartDriverNode::onRunPass, this);
   stop_srv_ = nh_.advertiseService("stop", &CartDriverNode::onStop, this);
   estop_srv_ = nh_.advertiseService("estop", &CartDriverNode::onEstop, this);
@@ -32,19 +34,11 @@ CartDriverNode::CartDriverNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   heartbeat_timer_ = nh_.createWallTimer(ros::WallDuration(1.0 / daq_.heartbeat_rate_hz),
                                          &CartDriverNode::sendHeartbeat, this);
   tf_timer_ = nh_.createWallTimer(ros::WallDuration(1.0 / params_.tf_rate_hz), &CartDriverNode::publishTf, this);
-  diag_timer_ = nh_.createWallTimer(ros::WallDuration(params_.diagnostics_period_s),
-                                    &CartDriverNode::publishDiagnostics, this);
-  lcm_thread_ = std::thread([this] {
-    while (running_) daq_io_->read(0.1);
-  });
-  ROS_INFO("cart driver on %s: speed [%.2f, %.2f] m/s, pass <= %.2f m, depth [%.2f, %.2f] m", url.c_str(),
+  link_.start();
+  ROS_INFO("cart driver on %s (boot id %ld): speed [%.2f, %.2f] m/s, pass <= %.2f m, depth [%.2f, %.2f] m; the DAQ "
+           "counts as lost after %.2f s without cart state", link_.url().c_str(), static_cast<long>(boot_id_),
            daq_.cart.min_speed_mps, daq_.cart.max_speed_mps, daq_.cart.measuring_section_length_m,
-           daq_.cart.min_tool_depth_m, daq_.cart.max_tool_depth_m);
-}
-
-CartDriverNode::~CartDriverNode() {
-  running_ = false;
-  if (lcm_thread_.joinable()) lcm_thread_.join();
+           daq_.cart.min_tool_depth_m, daq_.cart.max_tool_depth_m, params_.daq_lost_after_s);
 }
 
 void CartDriverNode::publishEvent(uint8_t type, const ros::Time& stamp, const std::string& reason) {
@@ -64,7 +58,23 @@ void CartDriverNode::publishEvent(uint8_t type, const ros::Time& stamp, const st
 void CartDriverNode::onState(const soilbin_lcm::cart_state_t& s, double host_s) {
   std::lock_guard<std::mutex> lock(mutex_);
   ros::Time stamp;
-  if (!health_.accept(static_cast<uint32_t>(s.sequence), s.device_time_us, host_s, stamp)) return;
+  auto& health = link_.health();
+  if (!health.accept(s.boot_id, static_cast<uint32_t>(s.sequence), s.device_time_us, host_s, stamp)) return;
+  last_lcm_state_ = s;
+  if (health.restarted()) {
+    ROS_WARN("cart: the DAQ restarted (boot id %ld -> %ld): its sequence and clock are followed from its first "
+             "state; its pass ids start again at %d", static_cast<long>(health.previousBootId()),
+             static_cast<long>(s.boot_id), s.pass_id);
+    if (pass_open_) {
+      pass_open_ = false;
+      publishEvent(RunEvent::END, state_.header.stamp, "daq_restarted");
+    }
+    last_pass_id_ = s.pass_id;  // passes of the new DAQ before this state are not ours
+  }
+  if (daq_lost_) {
+    daq_lost_ = false;
+    ROS_WARN("cart: cart state from the DAQ again; passes can be run");
+  }
   CartState m;
   m.header.stamp = stamp;
   m.header.frame_id = "bin";
@@ -83,7 +93,7 @@ void CartDriverNode::onState(const soilbin_lcm::cart_state_t& s, double host_s) 
   m.pass_id = s.pass_id;
   m.vp_point = s.vp_point;
   if (!std::isfinite(m.velocity_mps)) {
-    health_.countFlagged();
+    health.countFlagged();
     return;
   }
   state_ = m;
@@ -119,8 +129,9 @@ void CartDriverNode::sendCommand(int8_t command, const std::string& tool, double
   c.speed_mps = speed;
   c.pass_length_m = distance;
   c.tool_depth_m = depth;
+  c.boot_id = boot_id_;
   std::lock_guard<std::mutex> lock(lcm_write_mutex_);
-  daq_io_->write(c);
+  link_.daq().write(c);
 }
 
 bool CartDriverNode::onRunPass(RunPass::Request& req, RunPass::Response& res) {
@@ -129,6 +140,12 @@ bool CartDriverNode::onRunPass(RunPass::Request& req, RunPass::Response& res) {
   res.reason = sensors::checkPassRequest(p, daq_.cart);
   std::unique_lock<std::mutex> lock(mutex_);
   if (res.reason.empty() && !have_state_) res.reason = "no cart state from the DAQ yet (is it running?)";
+  if (res.reason.empty() && daq_lost_) {
+    char why[160];
+    std::snprintf(why, sizeof(why), "the DAQ is lost: no cart state for %.1f s (is it running? see /diagnostics)",
+                  link_.health().silenceS(drivers::wallTimeS()));
+    res.reason = why;
+  }
   if (res.reason.empty() && state_.estop) res.reason = "e-stop is latched; call the reset service first";
   if (res.reason.empty() && (state_.phase == CartState::PHASE_RUNNING || state_.phase == CartState::PHASE_STOPPING))
     res.reason = "a pass is running";
@@ -145,6 +162,7 @@ bool CartDriverNode::onRunPass(RunPass::Request& req, RunPass::Response& res) {
   const bool started = state_changed_.wait_for(
       lock, std::chrono::duration<double>(params_.start_timeout_s), [&] { return state_.pass_id > previous; });
   res.accepted = started;
+  res.pass_id = started ? state_.pass_id : -1;
   res.reason = started ? "started pass " + std::to_string(state_.pass_id)
                        : "the DAQ did not start the pass within " + std::to_string(params_.start_timeout_s) + " s";
   ROS_INFO("run_pass %s %.3f m/s %.3f m %.3f m: %s", req.tool.c_str(), req.speed_mps, req.distance_m, req.depth_m,
@@ -179,8 +197,9 @@ void CartDriverNode::sendHeartbeat(const ros::WallTimerEvent&) {
   hb.time_us = static_cast<int64_t>(drivers::wallTimeS() * 1e6);
   hb.sequence = ++heartbeat_sequence_;
   hb.source = "cart_driver";
+  hb.boot_id = boot_id_;
   std::lock_guard<std::mutex> lock(lcm_write_mutex_);
-  daq_io_->writeHostHeartbeat(hb);
+  link_.daq().writeHostHeartbeat(hb);
 }
 
 void CartDriverNode::publishTf(const ros::WallTimerEvent&) {
@@ -213,12 +232,55 @@ void CartDriverNode::publishTf(const ros::WallTimerEvent&) {
   tf_.sendTransform(tfs);
 }
 
-void CartDriverNode::publishDiagnostics(const ros::WallTimerEvent&) {
-  diagnostic_msgs::DiagnosticArray a;
-  a.header.stamp = ros::Time::now();
-  std::lock_guard<std::mutex> lock(mutex_);
-  a.status.push_back(health_.status(daq_io_->url()));
-  diag_pub_.publish(a);
+void CartDriverNode::checkDaq(double now_s) {
+  if (!have_state_ || daq_lost_ || link_.health().silenceS(now_s) <= params_.daq_lost_after_s) return;
+  daq_lost_ = true;
+  ++daq_losses_;
+  ROS_ERROR("cart: the DAQ is lost: no cart state for %.2f s%s", link_.health().silenceS(now_s),
+            pass_open_ ? "; pass ended (daq_lost), STOP sent" : "");
+  if (pass_open_) {
+    pass_open_ = false;
+    publishEvent(RunEvent::END, state_.header.stamp, "daq_lost");  // stamped with the last state measured
+    // If only the way back is broken, the cart must not go on with nobody recording it.
+    sendCommand(soilbin_lcm::cart_command_t::STOP, "", 0, 0, 0);
+  }
+  link_.publishDiagnosticsLocked();
+  state_changed_.notify_all();
+}
+
+void CartDriverNode::linkStatus(std::vector<diagnostic_msgs::DiagnosticStatus>& out) const {
+  diagnostic_msgs::DiagnosticStatus st;
+  st.name = "cart DAQ link";
+  st.hardware_id = link_.url();
+  const auto& s = last_lcm_state_;
+  const bool follows_us = have_state_ && s.host_boot_id == boot_id_;
+  const bool problems = daq_losses_ > 0 || s.host_restarts > 0 || s.undecodable_packets > 0 ||
+                        link_.health().restarts() > 0;
+  st.level = daq_lost_                 ? diagnostic_msgs::DiagnosticStatus::ERROR
+             : !have_state_            ? diagnostic_msgs::DiagnosticStatus::STALE
+             : problems || !follows_us ? diagnostic_msgs::DiagnosticStatus::WARN
+                                       : diagnostic_msgs::DiagnosticStatus::OK;
+  st.message = daq_lost_     ? "the DAQ is lost (no cart state for more than " + std::to_string(params_.daq_lost_after_s) + " s)"
+               : !have_state_ ? "no cart state yet"
+               : !follows_us  ? "the DAQ has not yet heard this driver's commands or heartbeat"
+               : problems     ? "the link had faults (see the counts)"
+                              : "ok";
+  auto kv = [&](const std::string& k, const std::string& v) {
+    diagnostic_msgs::KeyValue x;
+    x.key = k;
+    x.value = v;
+    st.values.push_back(x);
+  };
+  kv("daq_lost", daq_lost_ ? "true" : "false");
+  kv("daq_losses", std::to_string(daq_losses_));
+  kv("daq_restarts", std::to_string(link_.health().restarts()));
+  kv("daq_boot_id", std::to_string(s.boot_id));
+  kv("driver_boot_id", std::to_string(boot_id_));
+  kv("daq_follows_driver_boot_id", std::to_string(s.host_boot_id));
+  kv("driver_restarts_seen_by_daq", std::to_string(s.host_restarts));
+  kv("daq_undecodable_packets", std::to_string(s.undecodable_packets));
+  kv("daq_last_accepted_command", std::to_string(s.command_sequence));
+  out.push_back(st);
 }
 
 }  // namespace soilbin_twin::bridge

@@ -5,19 +5,16 @@
 #include <std_srvs/Trigger.h>
 #include <tf2_ros/transform_broadcaster.h>
 
-#include <atomic>
 #include <condition_variable>
-#include <memory>
 #include <mutex>
-#include <thread>
+#include <vector>
 
 #include <soilbin_twin/CartState.h>
 #include <soilbin_twin/RunPass.h>
 
+#include "soilbin_twin/bridge/driver_link.h"
 #include "soilbin_twin/bridge/params.h"
-#include "soilbin_twin/bridge/stream_health.h"
 #include "soilbin_twin/drivers/daq_config.h"
-#include "soilbin_twin/drivers/lcm_daq.h"
 
 namespace soilbin_twin::bridge {
 
@@ -26,10 +23,17 @@ namespace soilbin_twin::bridge {
 /// config/daq.yaml), `stop`, `estop`, `reset` (std_srvs/Trigger); `/run/events`
 /// (RunEvent START / END with the stop reason / MARK for each vertical push); the host
 /// heartbeat the DAQ needs to keep moving.
+///
+/// Faults (README "Faults and recovery"): no cart state for `daq_lost_after_s` is a lost DAQ:
+/// a pass in progress ends with END(daq_lost), STOP is sent and run_pass is refused until
+/// the state is back. A restarted DAQ (new boot id) is followed from its first message; a
+/// pass it interrupted ends with END(daq_restarted). Commands and heartbeats carry this
+/// driver's own boot id, so a DAQ follows a restarted driver's sequence from its start.
+/// The status "cart DAQ link" in /diagnostics counts both kinds of restart, the losses and
+/// the packets the DAQ could not decode.
 class CartDriverNode {
  public:
   CartDriverNode(ros::NodeHandle nh, ros::NodeHandle pnh);
-  ~CartDriverNode();
 
  private:
   void onState(const soilbin_lcm::cart_state_t& s, double host_s);
@@ -40,13 +44,15 @@ class CartDriverNode {
   void sendCommand(int8_t command, const std::string& tool, double speed, double distance, double depth);
   void sendHeartbeat(const ros::WallTimerEvent&);
   void publishTf(const ros::WallTimerEvent&);
-  void publishDiagnostics(const ros::WallTimerEvent&);
   void publishEvent(uint8_t type, const ros::Time& stamp, const std::string& reason);
+  /// Every 0.1 s (mutex_ held): declares the DAQ lost after daq_lost_after_s of silence.
+  void checkDaq(double now_s);
+  void linkStatus(std::vector<diagnostic_msgs::DiagnosticStatus>& out) const;
 
   ros::NodeHandle nh_;
   drivers::DaqConfig daq_;
   CartDriverParams params_;
-  StreamHealth health_;
+  const int64_t boot_id_;  // of this driver, in every command and heartbeat
   std::mutex mutex_;
   std::condition_variable state_changed_;
   CartState state_;
@@ -57,14 +63,15 @@ class CartDriverNode {
   RunPass::Request last_request_;
   int32_t command_sequence_ = 0;
   int32_t heartbeat_sequence_ = 0;
-  ros::Publisher state_pub_, event_pub_, diag_pub_;
+  bool daq_lost_ = false;
+  int daq_losses_ = 0;
+  soilbin_lcm::cart_state_t last_lcm_state_{};  // the DAQ's own link counts
+  ros::Publisher state_pub_, event_pub_;
   ros::ServiceServer run_srv_, stop_srv_, estop_srv_, reset_srv_;
-  ros::WallTimer heartbeat_timer_, tf_timer_, diag_timer_;
+  ros::WallTimer heartbeat_timer_, tf_timer_;
   tf2_ros::TransformBroadcaster tf_;
-  std::unique_ptr<drivers::LcmDaq> daq_io_;
   std::mutex lcm_write_mutex_;
-  std::atomic<bool> running_{true};
-  std::thread lcm_thread_;
+  DriverLink link_;  // last: its reading thread stops before the members it calls are gone
 };
 
 }  // namespace soilbin_twin::bridge

@@ -1,7 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include "soilbin_twin/bridge/gauge_driver_node.h"
 
-#include <diagnostic_msgs/DiagnosticArray.h>
 #include <geometry_msgs/WrenchStamped.h>
 
 #include <soilbin_twin/GaugeRaw.h>
@@ -28,38 +27,33 @@ GaugeDriverNode::GaugeDriverNode(ros::NodeHandle nh, ros::NodeHandle pnh)
       daq_(loadDaq(pnh)),
       params_(GaugeDriverParams::loadFile(requiredParam(pnh, "node_config"))),
       model_(daq_.gauges[channel_], 0),
-      health_(std::string("gauge ") + drivers::gaugeName(channel_), daq_.clock) {
+      link_(nh_, pnh,
+            {std::string("gauge ") + drivers::gaugeName(channel_), drivers::LcmChannels::kGauge, daq_.clock,
+             params_.stale_after_s, params_.diagnostics_period_s},
+            mutex_) {
   frame_id_ = channel_ == drivers::kHpCone ? "hp_cone" : channel_ == drivers::kSweep ? "sweep" : "vp_cone";
   pnh.param("frame_id", frame_id_, frame_id_);
   force_pub_ = nh_.advertise<geometry_msgs::WrenchStamped>("force", 100);
   if (channel_ != drivers::kSweep) resistance_pub_ = nh_.advertise<PenetrationResistance>("resistance", 100);
   raw_pub_ = nh_.advertise<GaugeRaw>("raw", 100);
-  diag_pub_ = ros::NodeHandle().advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 10);
   event_sub_ = ros::NodeHandle().subscribe("/run/events", 10, &GaugeDriverNode::onRunEvent, this);
   cart_sub_ = ros::NodeHandle().subscribe("/cart/state", 10, &GaugeDriverNode::onCartState, this);
-  diag_timer_ = nh_.createWallTimer(ros::WallDuration(params_.diagnostics_period_s),
-                                    &GaugeDriverNode::publishDiagnostics, this);
-  std::string url = drivers::kDefaultLcmUrl;
-  pnh.param("lcm_url", url, url);
-  daq_io_ = std::make_unique<drivers::LcmDaq>(url);
-  daq_io_->onGauge([this](const soilbin_lcm::strain_gauge_sample_t& s, double t) { onSample(s, t); });
-  lcm_thread_ = std::thread([this] {
-    while (running_) daq_io_->read(0.1);
-  });
-  ROS_INFO("gauge driver '%s' on %s, tare window %.2f s", drivers::gaugeName(channel_), url.c_str(),
+  link_.daq().onGauge([this](const soilbin_lcm::strain_gauge_sample_t& s, double t) { onSample(s, t); });
+  link_.start();
+  ROS_INFO("gauge driver '%s' on %s, tare window %.2f s", drivers::gaugeName(channel_), link_.url().c_str(),
            params_.tare_window_s);
-}
-
-GaugeDriverNode::~GaugeDriverNode() {
-  running_ = false;
-  if (lcm_thread_.joinable()) lcm_thread_.join();
 }
 
 void GaugeDriverNode::onSample(const soilbin_lcm::strain_gauge_sample_t& s, double host_s) {
   if (s.channel != channel_) return;
   std::lock_guard<std::mutex> lock(mutex_);
   ros::Time stamp;
-  if (!health_.accept(static_cast<uint32_t>(s.sequence), s.device_time_us, host_s, stamp)) return;
+  auto& health = link_.health();
+  if (!health.accept(s.boot_id, static_cast<uint32_t>(s.sequence), s.device_time_us, host_s, stamp)) return;
+  if (health.restarted())
+    ROS_WARN("gauge %s: the DAQ restarted (boot id %ld -> %ld): its sequence and clock are followed from sample %d",
+             drivers::gaugeName(channel_), static_cast<long>(health.previousBootId()), static_cast<long>(s.boot_id),
+             s.sequence);
   GaugeRaw raw;
   raw.header.stamp = stamp;
   raw.header.frame_id = frame_id_;
@@ -74,7 +68,7 @@ void GaugeDriverNode::onSample(const soilbin_lcm::strain_gauge_sample_t& s, doub
 
   const auto reading = model_.toSI(s.raw_counts);
   const bool valid = !reading.saturated && std::isfinite(reading.force_n);
-  if (!valid) health_.countFlagged();
+  if (!valid) health.countFlagged();
   if (valid) {
     geometry_msgs::WrenchStamped w;
     w.header = raw.header;
@@ -144,14 +138,6 @@ CartState GaugeDriverNode::cartAt(const ros::Time& stamp) const {
     }
   }
   return cart_history_.front();
-}
-
-void GaugeDriverNode::publishDiagnostics(const ros::WallTimerEvent&) {
-  diagnostic_msgs::DiagnosticArray a;
-  a.header.stamp = ros::Time::now();
-  std::lock_guard<std::mutex> lock(mutex_);
-  a.status.push_back(health_.status(daq_io_->url()));
-  diag_pub_.publish(a);
 }
 
 }  // namespace soilbin_twin::bridge

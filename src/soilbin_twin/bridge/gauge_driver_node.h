@@ -3,20 +3,16 @@
 
 #include <ros/ros.h>
 
-#include <atomic>
 #include <deque>
-#include <memory>
 #include <mutex>
 #include <string>
-#include <thread>
 
 #include <soilbin_twin/CartState.h>
 #include <soilbin_twin/RunEvent.h>
 
+#include "soilbin_twin/bridge/driver_link.h"
 #include "soilbin_twin/bridge/params.h"
-#include "soilbin_twin/bridge/stream_health.h"
 #include "soilbin_twin/drivers/daq_config.h"
-#include "soilbin_twin/drivers/lcm_daq.h"
 #include "soilbin_twin/sensors/strain_gauge_model.h"
 
 namespace soilbin_twin::bridge {
@@ -24,17 +20,17 @@ namespace soilbin_twin::bridge {
 /// One strain gauge (private param `gauge`: hp_cone, sweep or vp): LCM samples →
 /// `force` (geometry_msgs/WrenchStamped, the soil's force on the tool in the tool
 /// frame), `resistance` (PenetrationResistance, cones only), `raw` (GaugeRaw).
-/// Tares at each RunEvent START over the preceding tare window.
+/// Tares at each RunEvent START over the preceding tare window. A restarted DAQ (new boot
+/// id) is followed from its first sample; silence, restarts and undecodable packets are in
+/// /diagnostics (DriverLink).
 class GaugeDriverNode {
  public:
   GaugeDriverNode(ros::NodeHandle nh, ros::NodeHandle pnh);
-  ~GaugeDriverNode();
 
  private:
   void onSample(const soilbin_lcm::strain_gauge_sample_t& s, double host_s);
   void onRunEvent(const RunEvent::ConstPtr& e);
   void onCartState(const CartState::ConstPtr& s);
-  void publishDiagnostics(const ros::WallTimerEvent&);
 
   ros::NodeHandle nh_;
   int channel_ = 0;
@@ -42,7 +38,6 @@ class GaugeDriverNode {
   drivers::DaqConfig daq_;
   GaugeDriverParams params_;
   sensors::StrainGaugeModel model_;
-  StreamHealth health_;
   std::mutex mutex_;
   std::deque<std::pair<ros::Time, int32_t>> recent_;  // for the tare
   /// Recent cart states: the displacement of a gauge sample is the cart position at the
@@ -50,12 +45,9 @@ class GaugeDriverNode {
   /// not whatever state arrived last, which lags under load.
   std::deque<CartState> cart_history_;
   CartState cartAt(const ros::Time& stamp) const;
-  ros::Publisher force_pub_, resistance_pub_, raw_pub_, diag_pub_;
+  ros::Publisher force_pub_, resistance_pub_, raw_pub_;
   ros::Subscriber event_sub_, cart_sub_;
-  ros::WallTimer diag_timer_;
-  std::unique_ptr<drivers::LcmDaq> daq_io_;
-  std::atomic<bool> running_{true};
-  std::thread lcm_thread_;
+  DriverLink link_;  // last: its reading thread stops before the members it calls are gone
 };
 
 }  // namespace soilbin_twin::bridge

@@ -1,7 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include "soilbin_twin/bridge/imu_driver_node.h"
 
-#include <diagnostic_msgs/DiagnosticArray.h>
 #include <sensor_msgs/Imu.h>
 #include <sensor_msgs/MagneticField.h>
 
@@ -14,33 +13,25 @@ ImuDriverNode::ImuDriverNode(ros::NodeHandle nh, ros::NodeHandle pnh)
       daq_(drivers::DaqConfig::loadFile(requiredParam(pnh, "daq_config"))),
       params_(ImuDriverParams::loadFile(requiredParam(pnh, "node_config"))),
       model_(daq_.imu, 0),
-      health_("imu", daq_.clock) {
+      link_(nh_, pnh, {"imu", drivers::LcmChannels::kImu, daq_.clock, params_.stale_after_s, params_.diagnostics_period_s},
+            mutex_) {
   imu_pub_ = nh_.advertise<sensor_msgs::Imu>("data_raw", 200);
   if (daq_.imu.mag_enabled) mag_pub_ = nh_.advertise<sensor_msgs::MagneticField>("mag", 200);
   raw_pub_ = nh_.advertise<ImuRaw>("raw", 200);
-  diag_pub_ = ros::NodeHandle().advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 10);
-  diag_timer_ = nh_.createWallTimer(ros::WallDuration(params_.diagnostics_period_s),
-                                    &ImuDriverNode::publishDiagnostics, this);
-  std::string url = drivers::kDefaultLcmUrl;
-  pnh.param("lcm_url", url, url);
-  daq_io_ = std::make_unique<drivers::LcmDaq>(url);
-  daq_io_->onImu([this](const soilbin_lcm::imu_sample_t& s, double t) { onSample(s, t); });
-  lcm_thread_ = std::thread([this] {
-    while (running_) daq_io_->read(0.1);
-  });
-  ROS_INFO("imu driver on %s (%.0f Hz, magnetometer %s)", url.c_str(), daq_.imu.rate_hz,
+  link_.daq().onImu([this](const soilbin_lcm::imu_sample_t& s, double t) { onSample(s, t); });
+  link_.start();
+  ROS_INFO("imu driver on %s (%.0f Hz, magnetometer %s)", link_.url().c_str(), daq_.imu.rate_hz,
            daq_.imu.mag_enabled ? "on" : "off");
-}
-
-ImuDriverNode::~ImuDriverNode() {
-  running_ = false;
-  if (lcm_thread_.joinable()) lcm_thread_.join();
 }
 
 void ImuDriverNode::onSample(const soilbin_lcm::imu_sample_t& s, double host_s) {
   std::lock_guard<std::mutex> lock(mutex_);
   ros::Time stamp;
-  if (!health_.accept(static_cast<uint32_t>(s.sequence), s.device_time_us, host_s, stamp)) return;
+  auto& health = link_.health();
+  if (!health.accept(s.boot_id, static_cast<uint32_t>(s.sequence), s.device_time_us, host_s, stamp)) return;
+  if (health.restarted())
+    ROS_WARN("imu: the DAQ restarted (boot id %ld -> %ld): its sequence and clock are followed from sample %d",
+             static_cast<long>(health.previousBootId()), static_cast<long>(s.boot_id), s.sequence);
   ImuRaw raw;
   raw.header.stamp = stamp;
   raw.header.frame_id = params_.frame_id;
@@ -58,7 +49,7 @@ void ImuDriverNode::onSample(const soilbin_lcm::imu_sample_t& s, double host_s) 
   raw_pub_.publish(raw);
   const auto si = model_.toSI(r);
   if (si.accel_saturated || si.gyro_saturated || !si.accel_mps2.allFinite() || !si.gyro_radps.allFinite()) {
-    health_.countFlagged();
+    health.countFlagged();
     return;  // never passed on as good data
   }
   sensor_msgs::Imu m;
@@ -84,14 +75,6 @@ void ImuDriverNode::onSample(const soilbin_lcm::imu_sample_t& s, double host_s) 
     f.magnetic_field.z = si.mag_tesla.z();
     mag_pub_.publish(f);
   }
-}
-
-void ImuDriverNode::publishDiagnostics(const ros::WallTimerEvent&) {
-  diagnostic_msgs::DiagnosticArray a;
-  a.header.stamp = ros::Time::now();
-  std::lock_guard<std::mutex> lock(mutex_);
-  a.status.push_back(health_.status(daq_io_->url()));
-  diag_pub_.publish(a);
 }
 
 }  // namespace soilbin_twin::bridge

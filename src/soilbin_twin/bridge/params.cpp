@@ -9,12 +9,17 @@ namespace soilbin_twin::bridge {
 using core::ConfigNode;
 using core::Range;
 
+namespace {
+const Range kRangeStale = Range::closed(0.05, 10.0);
+}  // namespace
+
 GaugeDriverParams GaugeDriverParams::loadFile(const std::string& path) {
   auto root = ConfigNode::loadFile(path);
   auto n = root.child("gauge_driver");
   GaugeDriverParams p;
   p.tare_window_s = n.number("tare_window_s", Range{0.0, 60.0, true, false});
   p.diagnostics_period_s = n.number("diagnostics_period_s", p.diagnostics_period_s, Range::closed(0.1, 60.0));
+  p.stale_after_s = n.number("stale_after_s", p.stale_after_s, kRangeStale);
   root.finish();
   return p;
 }
@@ -38,6 +43,7 @@ ImuDriverParams ImuDriverParams::loadFile(const std::string& path) {
   p.accel_covariance = diagonalCovariance(n, "accel_variance_diagonal_m2_per_s4");
   p.gyro_covariance = diagonalCovariance(n, "gyro_variance_diagonal_rad2_per_s2");
   p.diagnostics_period_s = n.number("diagnostics_period_s", p.diagnostics_period_s, Range::closed(0.1, 60.0));
+  p.stale_after_s = n.number("stale_after_s", p.stale_after_s, kRangeStale);
   root.finish();
   return p;
 }
@@ -52,6 +58,8 @@ CartDriverParams CartDriverParams::loadFile(const std::string& path) {
   p.sweep_offset_m = vector3(n, "sweep_offset_m");
   p.vp_cone_offset_m = vector3(n, "vp_cone_offset_m");
   p.diagnostics_period_s = n.number("diagnostics_period_s", p.diagnostics_period_s, Range::closed(0.1, 60.0));
+  p.stale_after_s = n.number("stale_after_s", p.stale_after_s, kRangeStale);
+  p.daq_lost_after_s = n.number("daq_lost_after_s", p.daq_lost_after_s, Range::closed(p.stale_after_s, 30.0));
   root.finish();
   return p;
 }

@@ -14,6 +14,7 @@ namespace soilbin_twin::bridge {
 struct GaugeDriverParams {
   double tare_window_s = 0.5;       ///< samples before the pass start averaged for the tare [s]
   double diagnostics_period_s = 1.0;
+  double stale_after_s = 0.5;       ///< a stream silent this long is stale: /diagnostics ERROR at once [s]
   static GaugeDriverParams loadFile(const std::string& path);
 };
 
@@ -23,6 +24,7 @@ struct ImuDriverParams {
   std::array<double, 9> accel_covariance{};  ///< row-major [m²/s⁴]
   std::array<double, 9> gyro_covariance{};   ///< row-major [rad²/s²]
   double diagnostics_period_s = 1.0;
+  double stale_after_s = 0.5;  ///< a stream silent this long is stale: /diagnostics ERROR at once [s]
   static ImuDriverParams loadFile(const std::string& path);
 };
 
@@ -36,6 +38,10 @@ struct CartDriverParams {
   Eigen::Vector3d sweep_offset_m{0.0, -0.35, 0.0};
   Eigen::Vector3d vp_cone_offset_m{0.0, 0.35, 0.0};
   double diagnostics_period_s = 1.0;
+  double stale_after_s = 0.5;     ///< cart state silent this long: /diagnostics ERROR at once [s]
+  /// Cart state silent this long: the DAQ is lost; a pass in progress ends with
+  /// END(daq_lost) and the driver sends STOP [s] (>= stale_after_s).
+  double daq_lost_after_s = 1.0;
   static CartDriverParams loadFile(const std::string& path);
 };
 

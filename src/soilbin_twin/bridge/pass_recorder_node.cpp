@@ -162,8 +162,16 @@ void PassRecorderNode::checkClose(const ros::WallTimerEvent&) {
   if (since_end_s < postroll_s_) return;
   const auto& pe = fusion_.pass_end;
   const double rest_s = fusion::trailingRestS(imu_, fusion_);
+  // A pass that ended because the DAQ was lost (or restarted) gets no more samples: waiting
+  // for the rest would only keep a partial pass open.
+  const bool daq_gone = end_->reason == "daq_lost" || end_->reason == "daq_restarted";
   if (imu_.empty() || rest_s >= pe.final_rest_s) {
     closeBag();
+  } else if (daq_gone) {
+    char why[200];
+    std::snprintf(why, sizeof(why), "the pass ended with %s, no rest of the sensor can follow (its rest at the end "
+                  "of the bag: %.2f s)", end_->reason.c_str(), rest_s);
+    closeBag(why);
   } else if (since_end_s >= pe.max_wait_s) {
     char why[200];
     std::snprintf(why, sizeof(why), "the sensor did not rest for %.2f s within %.1f s after END (its rest at the "

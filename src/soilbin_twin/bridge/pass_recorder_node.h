@@ -26,7 +26,9 @@ namespace soilbin_twin::bridge {
 /// at most `max_wait_s` after END; both come from `fusion.pass_end` of the file in
 /// `fusion_config` (config/fusion.yaml), the setting the fusion node and `soilbin fuse` use.
 /// When the rest does not come, the END event written to the bag carries the reason
-/// (`<reason>; final_rest_missing: ...`). Also the files named in `config_files` as std_msgs/String on
+/// (`<reason>; final_rest_missing: ...`). A pass that the cart driver ended with `daq_lost`
+/// or `daq_restarted` closes after `postroll_s`: no sample can follow, and the partial pass
+/// is kept with its END. Also the files named in `config_files` as std_msgs/String on
 /// `/run/config` (YAML: file name → content) so a bag carries the configuration and
 /// calibration it was recorded with. The bag is written as `<name>.bag.active` and
 /// renamed to `<name>.bag` when closed; a recorder that is killed leaves the `.active`
