@@ -110,7 +110,7 @@ int main(int argc, char** argv) {
     std::cout << "run_pass: " << srv.response.reason << " (" << srv.request.tool << ", " << srv.request.speed_mps
               << " m/s, " << srv.request.distance_m << " m, depth " << srv.request.depth_m << " m)" << std::endl;
   const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(timeout_s);
-  ros::WallTime no_publisher_since;
+  ros::WallTime gone_since, next_check = ros::WallTime::now();
   std::string end_reason;
   bool ended = false;
   while (ros::ok() && !ended && ros::WallTime::now() < deadline) {
@@ -127,16 +127,21 @@ int main(int argc, char** argv) {
       }
     }
     if (ended) break;
-    // The cart driver gone (killed, or restarted: a new one does not end a pass it did not see start).
-    if (sub.getNumPublishers() == 0) {
-      if (no_publisher_since.isZero()) no_publisher_since = ros::WallTime::now();
-      if ((ros::WallTime::now() - no_publisher_since).toSec() > 2.0) {
-        std::cerr << "run_pass: the cart driver is gone (no publisher on /run/events) before pass " << pass_id
-                  << " ended\n";
-        return 1;
+    // The cart driver gone: its service no longer answers (a killed node stays registered with
+    // the master, and roscpp keeps retrying its topic connections). A driver restarted within
+    // the grace time takes the pass over and publishes its END.
+    if (ros::WallTime::now() >= next_check) {
+      next_check = ros::WallTime::now() + ros::WallDuration(0.25);
+      if (ros::service::exists("/cart/run_pass", false)) {
+        gone_since = ros::WallTime();
+      } else {
+        if (gone_since.isZero()) gone_since = ros::WallTime::now();
+        if ((ros::WallTime::now() - gone_since).toSec() > 1.5) {
+          std::cerr << "run_pass: the cart driver is gone (its service /cart/run_pass does not answer) before pass "
+                    << pass_id << " ended\n";
+          return 1;
+        }
       }
-    } else {
-      no_publisher_since = ros::WallTime();
     }
     ros::WallDuration(0.02).sleep();
   }

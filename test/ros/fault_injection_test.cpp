@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // rostest, faults of the live link over real LCM (udpm in the test's network namespace) and real
 // nodes: garbage packets on every channel, the DAQ killed mid-pass, the DAQ restarted while the
-// drivers run, the cart driver restarted while the DAQ runs. The test starts the virtual bin, the
+// drivers run, the cart driver restarted while the DAQ runs, the cart driver killed mid-pass. The test starts the virtual bin, the
 // cart, HP-cone and IMU drivers and a pass recorder itself, so that it can kill and restart each
 // end, and runs each pass with the run_pass program. The tests run in this order and share the
 // processes; every wait is for a condition (a topic, a status, an exit), never a fixed time.
@@ -12,8 +12,10 @@
 #include <sensor_msgs/Imu.h>
 #include <xmlrpcpp/XmlRpcValue.h>
 
+#include <atomic>
 #include <filesystem>
 #include <fstream>
+#include <thread>
 #include <map>
 #include <mutex>
 #include <random>
@@ -304,6 +306,49 @@ TEST_F(FaultInjection, ARestartedCartDriverIsFollowedByTheDaqAndItsFirstPassRuns
   EXPECT_TRUE(obs->event(RunEvent::END, 2, t_call, &end)) << "pass 2 of the restarted DAQ";
   EXPECT_EQ(end.reason, "end_of_section");
   EXPECT_NE(text(kWork / "daq2.log").find("a new host driver"), std::string::npos) << text(kWork / "daq2.log");
+}
+
+TEST_F(FaultInjection, ACartDriverKilledMidPassLeavesABagThatEndsWithTheDaqsReason) {
+  // The DAQ seen directly on LCM, while no cart driver runs.
+  soilbin_twin::drivers::LcmDaq lcm(soilbin_twin::drivers::kDefaultLcmUrl);
+  std::mutex m;
+  soilbin_lcm::cart_state_t daq_state{};
+  lcm.onCartState([&](const soilbin_lcm::cart_state_t& st, double) {
+    std::lock_guard<std::mutex> l(m);
+    daq_state = st;
+  });
+  std::atomic<bool> reading{true};
+  std::thread io([&] {
+    while (reading) lcm.read(0.05);
+  });
+  const ros::WallTime t_call = ros::WallTime::now();
+  std::unique_ptr<Child> run(runPass("run_pass_driver_killed", "3.0"));
+  ASSERT_TRUE(waitFor([&] { return obs->event(RunEvent::START, 3, t_call); }, 30))
+      << text(kWork / "run_pass_driver_killed.log");
+  ASSERT_TRUE(waitFor([&] { std::lock_guard<std::mutex> l(obs->m); return obs->cart_x_m > 0.3; }, 10));
+  cart_->stop(SIGKILL, 5);
+  delete cart_;
+  cart_ = nullptr;
+  // run_pass says so instead of waiting for its timeout; the DAQ stops the cart by itself.
+  EXPECT_EQ(exitCode(run->wait(10)), 1);
+  EXPECT_NE(text(kWork / "run_pass_driver_killed.log").find("the cart driver is gone"), std::string::npos)
+      << text(kWork / "run_pass_driver_killed.log");
+  EXPECT_TRUE(waitFor([&] {
+    std::lock_guard<std::mutex> l(m);
+    return daq_state.pass_id == 3 && daq_state.phase == 3 && daq_state.stop_reason == 4;  // stopped, heartbeat_lost
+  }, 10)) << "the DAQ did not stop the cart when the driver fell silent";
+  reading = false;
+  io.join();
+  // A new driver publishes the END of the pass that the DAQ stopped, and the recorder closes the
+  // bag with it.
+  startCartDriver("cart3");
+  RunEvent end;
+  ASSERT_TRUE(waitFor([&] { return obs->event(RunEvent::END, 3, t_call, &end); }, 30));
+  EXPECT_EQ(end.reason, "heartbeat_lost");
+  ASSERT_TRUE(waitFor([&] { return !filesIn(kWork / "bags", "_pass3.bag").empty(); }, 20))
+      << text(kWork / "recorder.log");
+  const auto rec = soilbin_twin::bridge::readPassBag(filesIn(kWork / "bags", "_pass3.bag")[0].string());
+  EXPECT_EQ(rec.passBounds().second.reason.rfind("heartbeat_lost", 0), 0u) << rec.passBounds().second.reason;
 }
 
 }  // namespace

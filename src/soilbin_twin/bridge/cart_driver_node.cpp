@@ -31,14 +31,28 @@ CartDriverNode::CartDriverNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   stop_srv_ = nh_.advertiseService("stop", &CartDriverNode::onStop, this);
   estop_srv_ = nh_.advertiseService("estop", &CartDriverNode::onEstop, this);
   reset_srv_ = nh_.advertiseService("reset", &CartDriverNode::onReset, this);
-  heartbeat_timer_ = nh_.createWallTimer(ros::WallDuration(1.0 / daq_.heartbeat_rate_hz),
-                                         &CartDriverNode::sendHeartbeat, this);
   tf_timer_ = nh_.createWallTimer(ros::WallDuration(1.0 / params_.tf_rate_hz), &CartDriverNode::publishTf, this);
   link_.start();
+  heartbeat_thread_ = std::thread([this] {
+    const auto period = std::chrono::duration<double>(1.0 / daq_.heartbeat_rate_hz);
+    auto next = std::chrono::steady_clock::now();
+    while (running_) {
+      sendHeartbeat();
+      next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(period);
+      const auto now = std::chrono::steady_clock::now();
+      if (next < now) next = now;  // after a stall: on from now, no burst
+      std::this_thread::sleep_until(next);
+    }
+  });
   ROS_INFO("cart driver on %s (boot id %ld): speed [%.2f, %.2f] m/s, pass <= %.2f m, depth [%.2f, %.2f] m; the DAQ "
            "counts as lost after %.2f s without cart state", link_.url().c_str(), static_cast<long>(boot_id_),
            daq_.cart.min_speed_mps, daq_.cart.max_speed_mps, daq_.cart.measuring_section_length_m,
            daq_.cart.min_tool_depth_m, daq_.cart.max_tool_depth_m, params_.daq_lost_after_s);
+}
+
+CartDriverNode::~CartDriverNode() {
+  running_ = false;
+  if (heartbeat_thread_.joinable()) heartbeat_thread_.join();
 }
 
 void CartDriverNode::publishEvent(uint8_t type, const ros::Time& stamp, const std::string& reason) {
@@ -100,7 +114,20 @@ void CartDriverNode::onState(const soilbin_lcm::cart_state_t& s, double host_s) 
   have_state_ = true;
   state_pub_.publish(m);
   // Run events from the DAQ's own pass bookkeeping.
-  if (last_pass_id_ < 0) last_pass_id_ = s.pass_id;  // passes before we started are not ours
+  if (last_pass_id_ < 0) {
+    last_pass_id_ = s.pass_id;  // passes before this driver started are not its own, except:
+    const bool moving = m.phase == CartState::PHASE_RUNNING || m.phase == CartState::PHASE_STOPPING;
+    if (moving) {  // a pass in progress (this driver was restarted during it): its END is ours
+      pass_open_ = true;
+      ROS_WARN("cart: pass %d is in progress; this driver publishes its END", s.pass_id);
+    } else if (m.phase == CartState::PHASE_STOPPED && m.stop_reason == "heartbeat_lost" && s.pass_id > 0) {
+      // The DAQ stopped it because the host fell silent: the driver before this one died during
+      // the pass, and its END was never published.
+      ROS_WARN("cart: pass %d was stopped by the DAQ (heartbeat_lost) while no cart driver ran; its END is published "
+               "now", s.pass_id);
+      publishEvent(RunEvent::END, stamp, m.stop_reason);
+    }
+  }
   if (s.pass_id > last_pass_id_) {
     last_pass_id_ = s.pass_id;
     pass_open_ = true;
@@ -192,7 +219,7 @@ bool CartDriverNode::onReset(std_srvs::Trigger::Request&, std_srvs::Trigger::Res
   return true;
 }
 
-void CartDriverNode::sendHeartbeat(const ros::WallTimerEvent&) {
+void CartDriverNode::sendHeartbeat() {
   soilbin_lcm::heartbeat_t hb;
   hb.time_us = static_cast<int64_t>(drivers::wallTimeS() * 1e6);
   hb.sequence = ++heartbeat_sequence_;

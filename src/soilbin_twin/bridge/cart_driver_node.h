@@ -5,8 +5,10 @@
 #include <std_srvs/Trigger.h>
 #include <tf2_ros/transform_broadcaster.h>
 
+#include <atomic>
 #include <condition_variable>
 #include <mutex>
+#include <thread>
 #include <vector>
 
 #include <soilbin_twin/CartState.h>
@@ -34,6 +36,7 @@ namespace soilbin_twin::bridge {
 class CartDriverNode {
  public:
   CartDriverNode(ros::NodeHandle nh, ros::NodeHandle pnh);
+  ~CartDriverNode();
 
  private:
   void onState(const soilbin_lcm::cart_state_t& s, double host_s);
@@ -42,7 +45,7 @@ class CartDriverNode {
   bool onEstop(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res);
   bool onReset(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res);
   void sendCommand(int8_t command, const std::string& tool, double speed, double distance, double depth);
-  void sendHeartbeat(const ros::WallTimerEvent&);
+  void sendHeartbeat();
   void publishTf(const ros::WallTimerEvent&);
   void publishEvent(uint8_t type, const ros::Time& stamp, const std::string& reason);
   /// Every 0.1 s (mutex_ held): declares the DAQ lost after daq_lost_after_s of silence.
@@ -68,10 +71,14 @@ class CartDriverNode {
   soilbin_lcm::cart_state_t last_lcm_state_{};  // the DAQ's own link counts
   ros::Publisher state_pub_, event_pub_;
   ros::ServiceServer run_srv_, stop_srv_, estop_srv_, reset_srv_;
-  ros::WallTimer heartbeat_timer_, tf_timer_;
+  ros::WallTimer tf_timer_;
   tf2_ros::TransformBroadcaster tf_;
   std::mutex lcm_write_mutex_;
-  DriverLink link_;  // last: its reading thread stops before the members it calls are gone
+  DriverLink link_;  // its reading thread stops before the members it calls are gone
+  // The host heartbeat has its own thread: a service call that blocks the ROS spinner (run_pass
+  // waits for the DAQ) must never make the DAQ stop the cart for a silent host.
+  std::atomic<bool> running_{true};
+  std::thread heartbeat_thread_;
 };
 
 }  // namespace soilbin_twin::bridge

@@ -17,17 +17,12 @@
 
 namespace soilbin_twin::bridge {
 
-core::PassRecord readPassBag(const std::string& path, const PassTopics& topics) {
-  rosbag::Bag bag;
-  try {
-    bag.open(path, rosbag::bagmode::Read);
-  } catch (const rosbag::BagException& e) {
-    throw std::runtime_error(path + ": cannot read bag (" + e.what() +
-                             "); a bag left by a killed recorder is repaired with 'rosbag reindex'");
-  }
-  core::PassRecord rec;
-  rec.source = path;
-  std::vector<double> raw_imu_s;
+namespace {
+
+/// The messages of a recorded pass into `rec` (throws rosbag::BagException or ros::Exception on
+/// a damaged bag; readPassBag names the bag).
+void readMessages(rosbag::Bag& bag, const std::string& path, const PassTopics& topics, core::PassRecord& rec,
+                  std::vector<double>& raw_imu_s) {
   rosbag::View view(bag);
   bool have_events_topic = false;
   for (const auto* c : view.getConnections()) have_events_topic |= c->topic == topics.events;
@@ -66,6 +61,30 @@ core::PassRecord readPassBag(const std::string& path, const PassTopics& topics) 
     } else if (t == topics.config) {
       if (auto c = m.instantiate<std_msgs::String>()) rec.config_yaml = c->data;
     }
+  }
+}
+
+}  // namespace
+
+core::PassRecord readPassBag(const std::string& path, const PassTopics& topics) {
+  rosbag::Bag bag;
+  try {
+    bag.open(path, rosbag::bagmode::Read);
+  } catch (const rosbag::BagException& e) {
+    throw std::runtime_error(path + ": cannot read bag (" + e.what() +
+                             "); a bag left by a killed recorder is repaired with 'rosbag reindex'");
+  }
+  core::PassRecord rec;
+  rec.source = path;
+  std::vector<double> raw_imu_s;
+  try {
+    readMessages(bag, path, topics, rec, raw_imu_s);
+  } catch (const rosbag::BagException& e) {  // corrupted chunks, a file cut short
+    throw std::runtime_error(path + ": cannot read the bag's messages (" + e.what() +
+                             "); the bag is damaged: a copy, or 'rosbag reindex' for a bag left by a killed "
+                             "recorder, may recover it");
+  } catch (const ros::Exception& e) {  // a message that does not deserialise
+    throw std::runtime_error(path + ": a message of the bag does not deserialise (" + e.what() + "); the bag is damaged");
   }
   rec.markDroppedImu(std::move(raw_imu_s));  // raw samples the driver held back
   // Sweep samples carry no displacement: attach the cart position at their stamp.

@@ -54,12 +54,27 @@ PassRecorderNode::PassRecorderNode(ros::NodeHandle nh, ros::NodeHandle pnh) {
 
 PassRecorderNode::~PassRecorderNode() {
   std::lock_guard<std::mutex> lock(mutex_);
-  closeBag(end_ ? "the recorder was stopped while it waited for the sensor's rest" : "");
+  if (end_) closeBag("the recorder was stopped while it waited for the sensor's rest");
+  else closeWithoutEnd("the recorder was stopped before the pass's END");
 }
 
 void PassRecorderNode::write(const Buffered& b) {
   bag_->write(b.topic, b.time, b.msg, b.header);
+  last_time_ = std::max(last_time_, b.time);
   ++written_;
+}
+
+void PassRecorderNode::closeWithoutEnd(const std::string& why) {
+  if (!bag_) return;
+  RunEvent e = start_;
+  e.type = RunEvent::END;
+  e.header.stamp = std::max(last_time_, start_.header.stamp);
+  e.reason = "end_missing: " + why;
+  ROS_WARN("pass recorder: pass %d closed without its END (%s); the bag ends with END(%s)", e.pass_id, why.c_str(),
+           e.reason.c_str());
+  end_ = e;
+  end_buffered_ = Buffered{events_topic_, e.header.stamp, nullptr, nullptr};
+  closeBag();
 }
 
 void PassRecorderNode::onMessage(const ros::MessageEvent<const topic_tools::ShapeShifter>& event,
@@ -83,7 +98,9 @@ bool PassRecorderNode::onRunEvent(const Buffered& b) {
   if (e->type == RunEvent::START) {
     if (bag_) {
       ROS_WARN("pass recorder: START of pass %d while %s is open; closing it", e->pass_id, bag_path_.c_str());
-      closeBag(end_ ? "the next pass started before the sensor had rested" : "");
+      if (end_) closeBag("the next pass started before the sensor had rested");
+      else closeWithoutEnd("pass " + std::to_string(e->pass_id) + " started before this pass's END arrived (was the "
+                           "cart driver restarted?)");
     }
     preroll_.push_back(b);
     openBag(*e);
@@ -104,6 +121,8 @@ void PassRecorderNode::openBag(const RunEvent& start) {
   std::strftime(date, sizeof(date), "%Y-%m-%d-%H-%M-%S", std::localtime(&now));
   bag_path_ = output_dir_ + "/" + date + "_" + (start.tool.empty() ? "unknown" : start.tool) + "_pass" +
               std::to_string(start.pass_id) + ".bag";
+  start_ = start;
+  last_time_ = ros::Time();
   bag_ = std::make_unique<rosbag::Bag>();
   bag_->open(bag_path_ + ".active", rosbag::bagmode::Write);
   // Small chunks reach the file every few tenths of a second, so a recorder that is
@@ -141,7 +160,8 @@ void PassRecorderNode::closeBag(const std::string& missing_rest) {
       e.reason += "; final_rest_missing: " + missing_rest;
       ROS_WARN("pass recorder: pass %d closed without the sensor's final rest: %s", e.pass_id, missing_rest.c_str());
     }
-    bag_->write(end_buffered_.topic, end_buffered_.time, e, end_buffered_.header);
+    if (end_buffered_.header) bag_->write(end_buffered_.topic, end_buffered_.time, e, end_buffered_.header);
+    else bag_->write(end_buffered_.topic, end_buffered_.time, e);  // written by the recorder itself
     ++written_;
   }
   bag_->close();

@@ -28,7 +28,9 @@ namespace soilbin_twin::bridge {
 /// When the rest does not come, the END event written to the bag carries the reason
 /// (`<reason>; final_rest_missing: ...`). A pass that the cart driver ended with `daq_lost`
 /// or `daq_restarted` closes after `postroll_s`: no sample can follow, and the partial pass
-/// is kept with its END. Also the files named in `config_files` as std_msgs/String on
+/// is kept with its END. A pass whose END never comes (the recorder is stopped first, or the
+/// next START comes first, e.g. after a restart of the cart driver) gets an END written by the
+/// recorder, reason `end_missing: <why>`. Also the files named in `config_files` as std_msgs/String on
 /// `/run/config` (YAML: file name → content) so a bag carries the configuration and
 /// calibration it was recorded with. The bag is written as `<name>.bag.active` and
 /// renamed to `<name>.bag` when closed; a recorder that is killed leaves the `.active`
@@ -56,6 +58,10 @@ class PassRecorderNode {
   /// Writes the held END (with `missing_rest`, when not empty, appended to its reason) and
   /// closes the bag.
   void closeBag(const std::string& missing_rest = "");
+  /// Closes a bag whose END never came (the recorder stopped, or the next START came first),
+  /// ending it with an END that the recorder writes itself: reason `end_missing: <why>`,
+  /// stamped with the last message, so that the partial pass stays usable and says why.
+  void closeWithoutEnd(const std::string& why);
   void write(const Buffered& b);
 
   std::string output_dir_, events_topic_ = "/run/events", imu_topic_ = "/sensor/imu/data_raw";
@@ -65,6 +71,8 @@ class PassRecorderNode {
   std::vector<fusion::ImuMeasurement> imu_;   // IMU samples of the open pass
   std::optional<RunEvent> end_;               // the END held until the bag closes
   Buffered end_buffered_;
+  RunEvent start_;        // the START of the open pass
+  ros::Time last_time_;   // receipt time of the last message written
   std::mutex mutex_;
   std::deque<Buffered> preroll_;
   std::unique_ptr<rosbag::Bag> bag_;
