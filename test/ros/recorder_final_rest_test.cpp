@@ -52,11 +52,11 @@ class RecorderFinalRest : public ::testing::Test {
         << "the recorder did not subscribe";
   }
 
-  void event(uint8_t type) {
+  void event(uint8_t type, int pass_id = 1) {
     RunEvent e;
     e.header.stamp = ros::Time::now();
     e.type = type;
-    e.pass_id = 1;
+    e.pass_id = pass_id;
     e.tool = "hp";
     e.reason = type == RunEvent::END ? "end_of_section" : "";
     events_.publish(e);
@@ -128,6 +128,26 @@ TEST_F(RecorderFinalRest, APassWithoutImuClosesAfterThePostroll) {
   ASSERT_TRUE(waitFor([&] { return filesIn(dir, ".bag").size() == 1; }, 5));
   const auto rec = soilbin_twin::bridge::readPassBag(filesIn(dir, ".bag")[0].string());
   EXPECT_EQ(rec.passBounds().second.reason, "end_of_section");
+}
+
+TEST_F(RecorderFinalRest, APassWhoseEndNeverComesEndsWithTheRecordersOwnEndSayingWhy) {
+  const fs::path dir = kWork / "no_end";
+  start("recorder_no_end", dir);
+  imu(0.6, false);
+  event(RunEvent::START, 1);
+  imu(0.5, false);
+  event(RunEvent::START, 2);  // pass 1's END never came (a restarted cart driver)
+  imu(0.5, false);
+  ASSERT_TRUE(waitFor([&] { return filesIn(dir, "_pass1.bag").size() == 1; }, 10));
+  const auto first = soilbin_twin::bridge::readPassBag(filesIn(dir, "_pass1.bag")[0].string());
+  const auto [start1, end1] = first.passBounds();
+  EXPECT_EQ(end1.reason.rfind("end_missing: pass 2 started before this pass's END", 0), 0u) << end1.reason;
+  EXPECT_GE(end1.time_s, first.imu.back().time_s - 1e-6) << "stamped at the last message recorded";
+  recorder_->stop(SIGINT);  // the recorder stopped during pass 2
+  ASSERT_EQ(filesIn(dir, "_pass2.bag").size(), 1u);
+  const auto second = soilbin_twin::bridge::readPassBag(filesIn(dir, "_pass2.bag")[0].string());
+  EXPECT_EQ(second.passBounds().second.reason, "end_missing: the recorder was stopped before the pass's END");
+  EXPECT_GT(second.imu.size(), 50u);
 }
 
 }  // namespace
