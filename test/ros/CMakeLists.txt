@@ -22,6 +22,12 @@ soilbin_add_rostest(recorder_final_rest_test recorder_final_rest.test)
 # driver restarted (the test starts and kills the programs itself).
 soilbin_add_rostest(fault_injection_test fault_injection.test)
 add_dependencies(tests virtual_bin run_pass cart_driver_node gauge_driver_node imu_driver_node pass_recorder_node)
+# Fatal start-up errors: every node exits 1 naming the file and key; scripts/soilbin_launch
+# passes a required node's status on through a launch file (roslaunch exits 0).
+add_dependencies(tests fusion_node truth_publisher_node)
+add_test(NAME ros.launch_exit_status_test
+  COMMAND ${_netns} ${CMAKE_CURRENT_SOURCE_DIR}/launch_exit_status_test.sh ${_env} ${CMAKE_BINARY_DIR})
+set_tests_properties(ros.launch_exit_status_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 
 # Late sensor motion through the whole chain (record_passes.sh runs itself in the namespace),
 # then the fused trajectory against the truth run (chain_fusion_check).
