@@ -94,6 +94,19 @@ TEST(RecordReplay, RecordedPassReplaysWithTheSameMessagesAndAKilledRecorderIsRep
     rosbag::View v(b, rosbag::TopicQuery(std::vector<std::string>{"/hp/cone/force"}));
     EXPECT_GT(v.size(), 100u) << "messages recorded before the kill must survive";
   }
+  // The repaired bag has the START only; close_pass_bag.py appends the END the recorder
+  // could not write, and the partial pass is then a pass the offline tools read.
+  EXPECT_THROW(soilbin_twin::bridge::readPassBag(active[0].string()).passBounds(), std::exception);
+  const std::string close = std::string(SOILBIN_SOURCE_DIR) + "/scripts/close_pass_bag.py " + active[0].string();
+  ASSERT_EQ(std::system((close + " > /dev/null").c_str()), 0);
+  {
+    const auto partial = soilbin_twin::bridge::readPassBag(active[0].string());
+    ASSERT_NO_THROW(partial.passBounds());
+    const auto end = std::find_if(partial.events.begin(), partial.events.end(), [](const auto& e) { return e.type == 1; });
+    ASSERT_NE(end, partial.events.end());
+    EXPECT_EQ(end->reason.rfind("end_missing: ", 0), 0u) << end->reason;
+    EXPECT_EQ(std::system((close + " | grep -q 'already has its END'").c_str()), 0) << "a second run leaves the bag as it is";
+  }
 
   // Pass 2, recorded by record.launch; then stop the live chain.
   ASSERT_TRUE(waitFor([&] { return filesIn(bags, ".bag").size() == 1; }, 10));
