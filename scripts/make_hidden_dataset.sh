@@ -11,6 +11,8 @@
 # The fusion config of the set (fusion.yaml) is config/fusion.yaml with the sensor's buried
 # position of the truth model.
 #   scripts/make_hidden_dataset.sh [BUILD_DIR] [OUT_DIR]   (default build, data/hidden_effect)
+# Environment: PASS_SET (the truth model's pass set, default config/twin/pass_set_small.yaml;
+# a copy with other base parameters makes an out-of-catalog truth, bench/diagnosis).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD="${1:-build}"
@@ -32,7 +34,7 @@ echo "== 1/3 cart motion: the chain on the analytic truth run"
 scripts/record_passes.sh "$BUILD" config/truth/analytic_pass.yaml "$WORK/motion" "$WORK/log_motion" "$HORIZONTAL" "$VERTICAL"
 H=$(ls "$WORK"/motion/*_hp_sweep_pass*.bag | head -1); V=$(ls "$WORK"/motion/*_vp_pass*.bag | head -1)
 echo "== 2/3 truth model: DEM twin on bed seed $SEED with ${#EFFECTS[@]} hidden effect(s)"
-"$BIN/soilbin" twin "$H" --set config/twin/pass_set_small.yaml --vertical "$V" --seed "$SEED" "${EFFECT_ARGS[@]}" \
+"$BIN/soilbin" twin "$H" --set "${PASS_SET:-config/twin/pass_set_small.yaml}" --vertical "$V" --seed "$SEED" "${EFFECT_ARGS[@]}" \
   --out "$WORK/truth_run.yaml"
 echo "== 3/3 the truth model played through the measurement chain"
 scripts/record_passes.sh "$BUILD" "$WORK/truth_run.yaml" "$WORK/measured" "$WORK/log_measured" \

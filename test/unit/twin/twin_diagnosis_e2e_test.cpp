@@ -29,8 +29,18 @@ namespace {
 namespace fs = std::filesystem;
 const std::string kData = std::string(SOILBIN_SOURCE_DIR) + "/test/data/twin/tiny/";
 
+/// The shipped tiny diagnosis plus the worked example's one-file effect, registered only in
+/// this test (particle_interlocking_effect.cpp).
+compare::DiagnosisSetup setupWithExampleEffect() {
+  auto s = compare::DiagnosisSetup::loadFile(kData + "diagnosis_tiny.yaml");
+  const compare::CandidateEffect example{"particle_interlocking", "friction_increase", 0.2, 0.0, 1.0};
+  s.catalog.push_back({example, {}});
+  s.plan.candidates.push_back(example);
+  return s;
+}
+
 struct SharedTwin {
-  compare::DiagnosisSetup setup = compare::DiagnosisSetup::loadFile(kData + "diagnosis_tiny.yaml");
+  compare::DiagnosisSetup setup = setupWithExampleEffect();
   PassSetConfig set = PassSetConfig::loadFile(setup.pass_set_file);
   core::PassRecord horizontal = test::horizontalPass("hp_sweep", 1.45);
   core::PassRecord vertical = test::verticalPass(1.25, 0.08);

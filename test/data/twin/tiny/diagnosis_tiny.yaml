@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: MIT
-# Diagnosis on the tiny bed (twin_diagnosis_e2e_test): five catalog effects plus the test's
-# own one-file effect (test/unit/twin/particle_interlocking_effect.cpp). Fingerprint steps
+# Diagnosis on the tiny bed (twin_diagnosis_e2e_test, bench/diagnosis): the five effects every
+# soilbin program registers; the e2e test adds its own one-file effect
+# (test/unit/twin/particle_interlocking_effect.cpp, registered in that test only). Fingerprint steps
 # are of the size of a visible effect: a much smaller step changes the tiny bed less than
 # the chaos of the contact network does, and its fingerprint drowns in noise.
 diagnosis:
@@ -15,6 +16,5 @@ diagnosis:
     - {effect: rate_dependent_damping, parameter: viscosity_pa_s, step: 600.0, lower: 0.0, upper: 3000.0}
     - {effect: capillary_cohesion, parameter: surface_tension_n_per_m, step: 50.0, lower: 0.0, upper: 400.0}
     - {effect: soil_tool_friction, parameter: friction_increase, step: 0.3, lower: 0.0, upper: 1.5}
-    - {effect: particle_interlocking, parameter: friction_increase, step: 0.2, lower: 0.0, upper: 1.0}
   calibrator: {algorithm: LN_BOBYQA, max_evaluations: 7, xtol_rel: 0.02}
   selection: {top_k: 2}   # the two best screened candidates are calibrated (CI time)
