@@ -295,7 +295,7 @@ int diagnoseCommand(const std::string& config_path, const std::string& horizonta
                     bool plan_only) {
   namespace cmp = soilbin_twin::compare;
   namespace tw = soilbin_twin::twin;
-  const auto setup = cmp::DiagnosisSetup::loadFile(config_path);
+  const auto setup = cmp::DiagnosisSetup::loadFile(config_path, tw::effectRegistryCheck());
   const auto set = tw::PassSetConfig::loadFile(setup.pass_set_file);
   const PassRecord h = soilbin_twin::bridge::readPassBag(horizontal_bag);
   std::optional<PassRecord> v;

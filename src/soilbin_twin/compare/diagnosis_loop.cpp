@@ -16,7 +16,7 @@
 namespace soilbin_twin::compare {
 namespace fs = std::filesystem;
 
-DiagnosisSetup DiagnosisSetup::loadFile(const std::string& path) {
+DiagnosisSetup DiagnosisSetup::loadFile(const std::string& path, const EffectCheck& check) {
   using core::Range;
   auto root = core::ConfigNode::loadFile(path);
   const auto n = root.child("diagnosis");
@@ -51,6 +51,23 @@ DiagnosisSetup DiagnosisSetup::loadFile(const std::string& path) {
     if (c.has("fixed")) {
       const auto f = c.child("fixed");
       for (const auto& k : f.keys()) e.fixed_params[k] = f.number(k, Range::closed(-1e12, 1e12));
+    }
+    if (check) {
+      for (const char* bound : {"lower", "step", "upper"}) {
+        auto params = e.fixed_params;
+        params[e.candidate.parameter] = c.number(bound, Range::closed(-1e12, 1e12));
+        EffectRefusal refusal;
+        try {
+          check(e.candidate.effect, params, refusal);
+        } catch (const std::invalid_argument& err) {
+          const bool fixed = e.fixed_params.count(refusal.key) > 0;
+          const std::string key = refusal.key.empty() ? std::string("effect")
+                                  : fixed            ? "fixed." + refusal.key
+                                  : refusal.key_unknown ? std::string("parameter")
+                                                        : std::string(bound);
+          throw c.error(key, std::string("is refused by the effect registry: ") + err.what());
+        }
+      }
     }
     s.plan.candidates.push_back(e.candidate);
     s.catalog.push_back(e);

@@ -53,8 +53,22 @@ struct DiagnosisSetup {
   CalibratorConfig calibrator;
   SelectionConfig selection;
 
-  /// Throws core::ConfigError naming file, key, value and allowed range.
-  static DiagnosisSetup loadFile(const std::string& path);
+  /// What an EffectCheck refused: the parameter `key` (empty when the effect itself is
+  /// unknown), and whether the key is not a parameter of the effect at all (otherwise its
+  /// value is out of range).
+  struct EffectRefusal {
+    std::string key;
+    bool key_unknown = false;
+  };
+  /// Checks one catalog effect with its parameters against the engine's effect registry
+  /// (the compare layer does not know the engine): throws std::invalid_argument naming the
+  /// effect, the key and the value, and fills `refusal`.
+  using EffectCheck = std::function<void(const std::string& effect, const std::map<std::string, double>& params,
+                                         EffectRefusal& refusal)>;
+  /// Throws core::ConfigError naming file, key, value and allowed range. With `check`
+  /// (twin::effectRegistryCheck()), every catalog entry is checked at its lower bound,
+  /// step and upper bound, with its fixed parameters, before anything runs.
+  static DiagnosisSetup loadFile(const std::string& path, const EffectCheck& check = {});
   /// Effect parameters of `e` with the catalog's fixed ones of the same effect added.
   std::vector<EnabledEffect> withFixed(const std::vector<EnabledEffect>& e) const;
 };

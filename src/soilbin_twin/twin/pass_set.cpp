@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "soilbin_twin/twin/pass_set.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -117,6 +118,22 @@ core::TruthRun replayPassSet(const PassSetConfig& set, const core::PassRecord* h
     (n == "hp" ? hp : n == "sweep" ? sweep : vp) = &*j.run;
   }
   return mergeRuns(hp, sweep, vp);
+}
+
+compare::DiagnosisSetup::EffectCheck effectRegistryCheck() {
+  return [](const std::string& effect, const std::map<std::string, double>& params,
+            compare::DiagnosisSetup::EffectRefusal& refusal) {
+    try {
+      dem::parseEffectSpec(effect, params);
+    } catch (const dem::EffectSpecError& e) {
+      refusal.key = e.key;
+      if (!e.key.empty()) {
+        const auto known = dem::makeContactEffect(effect)->parameters();
+        refusal.key_unknown = std::none_of(known.begin(), known.end(), [&](const auto& p) { return p.name == e.key; });
+      }
+      throw;
+    }
+  };
 }
 
 compare::TwinRunner demTwinRunner(const PassSetConfig& set, const core::PassRecord* horizontal,

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "soilbin_twin/compare/diagnosis.h"
+#include "soilbin_twin/compare/diagnosis_loop.h"
 #include "soilbin_twin/compare/model_ledger.h"
 #include "soilbin_twin/compare/pass_signals.h"
 #include "soilbin_twin/core/pass_record.h"
@@ -43,6 +44,11 @@ core::TruthRun mergeRuns(const core::TruthRun* hp, const core::TruthRun* sweep, 
 core::TruthRun replayPassSet(const PassSetConfig& set, const core::PassRecord* horizontal,
                              const core::PassRecord* vertical, const TwinModel& model,
                              const std::function<void(const std::string& scenario, const TwinProgress&)>& progress = {});
+
+/// The engine's effect registry as the diagnosis config's check
+/// (compare::DiagnosisSetup::loadFile): an unknown effect, an unknown parameter or a value
+/// outside its range is refused when the config loads, not at its first DEM run.
+compare::DiagnosisSetup::EffectCheck effectRegistryCheck();
 
 /// The DEM twin as the diagnosis sees it (compare::TwinRunner): effects and a bed seed in,
 /// the signals of the replayed pass set out, with the comparison's cone areas.

@@ -32,7 +32,7 @@ const std::string kData = std::string(SOILBIN_SOURCE_DIR) + "/test/data/twin/tin
 /// The shipped tiny diagnosis plus the worked example's one-file effect, registered only in
 /// this test (particle_interlocking_effect.cpp).
 compare::DiagnosisSetup setupWithExampleEffect() {
-  auto s = compare::DiagnosisSetup::loadFile(kData + "diagnosis_tiny.yaml");
+  auto s = compare::DiagnosisSetup::loadFile(kData + "diagnosis_tiny.yaml", twin::effectRegistryCheck());
   const compare::CandidateEffect example{"particle_interlocking", "friction_increase", 0.2, 0.0, 1.0};
   s.catalog.push_back({example, {}});
   s.plan.candidates.push_back(example);

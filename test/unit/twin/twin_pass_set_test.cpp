@@ -90,6 +90,36 @@ TEST(EffectSpec, DefaultsFilledAndBadInputNamed) {
   EXPECT_NE(range.find("[0, 2]"), std::string::npos) << range;
 }
 
+
+// A diagnosis config is checked against the effect registry when it loads: the file, the
+// catalog entry's key and the refused value are named before any DEM run.
+TEST(DiagnosisConfig, CatalogCheckedAgainstTheEffectRegistryAtLoad) {
+  const std::string data = std::string(SOILBIN_SOURCE_DIR) + "/test/data/twin/tiny/";
+  auto write = [&](const std::string& name, const std::string& entry) {
+    return writeTemp(name, "diagnosis:\n  compare_file: " + data + "compare_tiny.yaml\n  pass_set_file: " + data +
+                               "pass_set_tiny.yaml\n  baseline_seed: 1\n  replicate_seeds: [2, 3, 4, 5, 6, 7]\n"
+                               "  catalog:\n    - " + entry + "\n");
+  };
+  auto load = [](const std::string& p) { return compare::DiagnosisSetup::loadFile(p, effectRegistryCheck()); };
+  EXPECT_NO_THROW(load(data + "diagnosis_tiny.yaml"));
+  EXPECT_NO_THROW(load(kConfig + "../diagnosis/demo.yaml"));
+  const auto good = write("diag_good.yaml", "{effect: capillary_cohesion, parameter: surface_tension_n_per_m, step: 50, lower: 0, upper: 400}");
+  EXPECT_NO_THROW(load(good));
+  const auto effect = messageOf([&] { load(write("diag_effect.yaml", "{effect: capilary_cohesion, parameter: surface_tension_n_per_m, step: 50, lower: 0, upper: 400}")); });
+  EXPECT_NE(effect.find("diag_effect.yaml"), std::string::npos) << effect;
+  EXPECT_NE(effect.find("catalog[0].effect"), std::string::npos) << effect;
+  EXPECT_NE(effect.find("capillary_cohesion"), std::string::npos) << effect;  // the registered ones listed
+  const auto param = messageOf([&] { load(write("diag_param.yaml", "{effect: capillary_cohesion, parameter: tension, step: 50, lower: 0, upper: 400}")); });
+  EXPECT_NE(param.find("catalog[0].parameter"), std::string::npos) << param;
+  const auto upper = messageOf([&] { load(write("diag_upper.yaml", "{effect: capillary_cohesion, parameter: surface_tension_n_per_m, step: 50, lower: 0, upper: 4000}")); });
+  EXPECT_NE(upper.find("catalog[0].upper"), std::string::npos) << upper;
+  EXPECT_NE(upper.find("4000"), std::string::npos) << upper;
+  EXPECT_NE(upper.find("[0, 1000]"), std::string::npos) << upper;
+  const auto fixed = messageOf([&] { load(write("diag_fixed.yaml", "{effect: depth_compaction, parameter: cohesion_gradient_j_per_m4, step: 6e6, lower: 0, upper: 4e7, fixed: {reference_height: 0.09}}")); });
+  EXPECT_NE(fixed.find("catalog[0].fixed.reference_height"), std::string::npos) << fixed;
+  // without the check (the compare layer alone) the same file loads: the check is the engine's
+  EXPECT_NO_THROW(compare::DiagnosisSetup::loadFile(write("diag_effect2.yaml", "{effect: capilary_cohesion, parameter: x, step: 50, lower: 0, upper: 400}")));
+}
 TEST(VpScenario, PassesWithoutUsablePointsAreRefused) {
   const auto c = TwinConfig::loadFile(kConfig + "set_small_vp.yaml");
   const auto scene = dem::loadSceneConfig(c.scene_file);
