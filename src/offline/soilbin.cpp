@@ -29,6 +29,7 @@
 #include "soilbin_twin/compare/paper_metrics.h"
 #include "soilbin_twin/compare/pass_signals.h"
 #include "soilbin_twin/compare/diagnosis_loop.h"
+#include "soilbin_twin/twin/effect_admissibility.h"
 #include "soilbin_twin/twin/evaluation_cache.h"
 #include "soilbin_twin/twin/measured_pass.h"
 #include "soilbin_twin/twin/pass_set.h"
@@ -295,8 +296,13 @@ int diagnoseCommand(const std::string& config_path, const std::string& horizonta
                     bool plan_only) {
   namespace cmp = soilbin_twin::compare;
   namespace tw = soilbin_twin::twin;
-  const auto setup = cmp::DiagnosisSetup::loadFile(config_path, tw::effectRegistryCheck());
+  auto setup = cmp::DiagnosisSetup::loadFile(config_path, tw::effectRegistryCheck());
   const auto set = tw::PassSetConfig::loadFile(setup.pass_set_file);
+  // The catalog's ranges against the engine's stability on the pass set's scenes: a value
+  // that would make a contact collapse is never run; the calibration stays inside.
+  const auto narrowed = tw::narrowToAdmissible(setup, tw::admissibleRanges(setup, set));
+  for (const auto& line : narrowed) std::printf("admissible range: %s\n", line.c_str());
+  if (narrowed.empty()) std::printf("admissible ranges: every catalog range runs stably on the pass set's scenes\n");
   const PassRecord h = soilbin_twin::bridge::readPassBag(horizontal_bag);
   std::optional<PassRecord> v;
   if (!vertical_bag.empty()) v = soilbin_twin::bridge::readPassBag(vertical_bag);
@@ -468,6 +474,7 @@ int main(int argc, char** argv) {
       soilbin_twin::twin::TwinModel model;
       if (*seed_opt) model.bed_seed = twin_seed;
       for (const auto& e : twin_effects) model.effects.push_back(soilbin_twin::dem::parseEffectSpec(e));
+      soilbin_twin::twin::checkModelStability(model, soilbin_twin::twin::PassSetConfig::loadFile(twin_set));
       return twinSetCommand(twin_bag, twin_vertical, twin_set, twin_out, model);
     }
     if (cmd == "diagnose")

@@ -21,6 +21,7 @@ add_library(soilbin_dem
   scene_config.cpp
   bed_builder.cpp
   effects/registry.cpp
+  effects/effect_stability.cpp
   ${SOILBIN_EFFECT_SOURCES})
 target_link_libraries(soilbin_dem PUBLIC soilbin_core Eigen3::Eigen OpenMP::OpenMP_CXX)
 # sqrt without the errno branch: same correctly rounded results (hashes unchanged), faster

@@ -3,11 +3,13 @@
 // (no DEM run: everything here is refused or merged before a step is taken).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
 #include "soilbin_twin/core/yaml_config.h"
 #include "soilbin_twin/dem/scene_config.h"
+#include "soilbin_twin/twin/effect_admissibility.h"
 #include "soilbin_twin/twin/pass_set.h"
 #include "twin_test_passes.h"
 
@@ -120,6 +122,58 @@ TEST(DiagnosisConfig, CatalogCheckedAgainstTheEffectRegistryAtLoad) {
   // without the check (the compare layer alone) the same file loads: the check is the engine's
   EXPECT_NO_THROW(compare::DiagnosisSetup::loadFile(write("diag_effect2.yaml", "{effect: capilary_cohesion, parameter: x, step: 50, lower: 0, upper: 400}")));
 }
+// Effect values the engine cannot run are known before a DEM step: the soft sensor's contacts
+// collapse under depth compaction of 1.5e7 J/m^3 per m (the value that blew the demo up at
+// t = 0.56 s), a bound is found between a stable and an unstable value, a huge viscosity fails
+// the damping criterion at a coarse step, and a catalog range is narrowed with its fingerprint step.
+TEST(EffectAdmissibility, UnstableValuesAreFoundBeforeAnyRun) {
+  const auto set = PassSetConfig::loadFile(kConfig + "pass_set_small.yaml");
+  const auto scene = dem::loadSceneConfig(set.hp->scene_file);
+  const auto sites = contactSites(scene);
+  ASSERT_EQ(sites.size(), 4u);  // soil-soil, soil-wall, soil-sensor, sensor-wall
+  const auto limits = stabilityLimits(scene);
+  EXPECT_GT(limits.time_step_s, 1e-7);
+  auto problems = [&](const std::string& text) { return dem::effectStabilityProblems(dem::parseEffectSpec(text), scene.materials, sites, limits); };
+  const auto collapse = problems("depth_compaction:cohesion_gradient_j_per_m4=1.5e7,reference_height_m=0.11");
+  ASSERT_FALSE(collapse.empty());
+  EXPECT_TRUE(std::any_of(collapse.begin(), collapse.end(), [](const std::string& p) {
+    return p.find("sandy_soil-displacement_sensor contacts") != std::string::npos;
+  })) << collapse.front();
+  EXPECT_NE(collapse.front().find("K1 = 5 R* Y"), std::string::npos) << collapse.front();
+  EXPECT_TRUE(problems("capillary_cohesion:surface_tension_n_per_m=250").empty());
+  EXPECT_TRUE(problems("depth_compaction:cohesion_gradient_j_per_m4=1e5,reference_height_m=0.11").empty());
+  auto coarse = limits;  // the viscosity's whole range is stable at the scene's step, not at 1e-4 s
+  coarse.time_step_s = 1e-4;
+  EXPECT_TRUE(problems("rate_dependent_damping:viscosity_pa_s=1e4").empty());
+  const auto damping = dem::effectStabilityProblems(dem::parseEffectSpec("rate_dependent_damping:viscosity_pa_s=1e4"),
+                                                    scene.materials, sites, coarse);
+  ASSERT_FALSE(damping.empty());
+  EXPECT_NE(damping.front().find("c dt / m*"), std::string::npos) << damping.front();
+  const auto bound = dem::admissibleUpperBound("depth_compaction", "cohesion_gradient_j_per_m4", {{"reference_height_m", 0.11}},
+                                               0.0, 4e7, scene.materials, sites, limits);
+  ASSERT_TRUE(bound);
+  EXPECT_GT(*bound, 1e5);
+  EXPECT_LT(*bound, 1.5e7);
+  auto at = [](double v) { return "depth_compaction:cohesion_gradient_j_per_m4=" + std::to_string(v) + ",reference_height_m=0.11"; };
+  EXPECT_TRUE(problems(at(*bound)).empty());
+  EXPECT_FALSE(problems(at(*bound * 1.01)).empty());
+  // a twin model with the unstable value is refused, naming the scene
+  TwinModel model;
+  model.effects.push_back(dem::parseEffectSpec(at(1.5e7)));
+  const auto refused = messageOf([&] { checkModelStability(model, set); });
+  EXPECT_NE(refused.find("scene hp"), std::string::npos) << refused;
+  // the demo's catalog: compaction narrowed, its step moved to the bound, capillary kept
+  auto setup = compare::DiagnosisSetup::loadFile(kConfig + "../diagnosis/demo.yaml", effectRegistryCheck());
+  const auto ranges = admissibleRanges(setup, PassSetConfig::loadFile(setup.pass_set_file));
+  const auto changed = narrowToAdmissible(setup, ranges);
+  ASSERT_FALSE(changed.empty());
+  for (const auto& c : setup.plan.candidates) {
+    EXPECT_LE(c.step, c.upper) << c.effect;
+    if (c.effect == "capillary_cohesion") EXPECT_DOUBLE_EQ(c.upper, 250.0);
+    if (c.effect == "depth_compaction") EXPECT_LT(c.upper, 4e7);
+  }
+}
+
 TEST(VpScenario, PassesWithoutUsablePointsAreRefused) {
   const auto c = TwinConfig::loadFile(kConfig + "set_small_vp.yaml");
   const auto scene = dem::loadSceneConfig(c.scene_file);
