@@ -87,8 +87,10 @@ soilbin_twin::RunPass::Response runPass(const std::string& tool, double speed, d
 TEST(Chain, EveryTopicArrivesAtItsRate) {
   ASSERT_TRUE(ros::service::waitForService("/cart/run_pass", ros::Duration(60)));
   ASSERT_TRUE(waitFor([] {
-    return rec->imu_count.get().first > 0 && rec->hp_force.get().first > 0 && rec->cart_count.get().first > 0;
-  }, 30));
+    // every stream measured below has started (its driver may start last on a loaded machine)
+    return rec->imu_count.get().first > 0 && rec->hp_force.get().first > 0 && rec->sweep_force.get().first > 0 &&
+           rec->vp_force.get().first > 0 && rec->cart_count.get().first > 0;
+  }, 60));
   const auto hp0 = rec->hp_force.get(), sw0 = rec->sweep_force.get(), vp0 = rec->vp_force.get(),
              imu0 = rec->imu_count.get(), cart0 = rec->cart_count.get();
   ros::WallDuration(4.0).sleep();

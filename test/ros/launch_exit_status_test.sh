@@ -74,7 +74,9 @@ fi
 # A launch that starts well: running until Ctrl-C, then exit 0.
 "$ENV_SH" "$SRC/scripts/soilbin_launch" soilbin_twin record.launch bag_dir:="$WORK/bags" > "$WORK/record_good.log" 2>&1 &
 LP=$!
-for i in $(seq 1 120); do "$ENV_SH" rosnode list 2> /dev/null | grep -q /pass_recorder && break; sleep 0.25; done
+# (a deadline, not a count of tries: a loaded machine takes long to start roscore and the node)
+DEADLINE=$((SECONDS + 120))
+while [ $SECONDS -lt $DEADLINE ]; do "$ENV_SH" rosnode list 2> /dev/null | grep -q /pass_recorder && break; sleep 0.5; done
 "$ENV_SH" rosnode list 2> /dev/null | grep -q /pass_recorder || fail "record.launch did not start the recorder"
 kill -INT $LP
 wait $LP
