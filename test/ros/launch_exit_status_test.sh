@@ -76,8 +76,13 @@ fi
 LP=$!
 # (a deadline, not a count of tries: a loaded machine takes long to start roscore and the node)
 DEADLINE=$((SECONDS + 120))
-while [ $SECONDS -lt $DEADLINE ]; do "$ENV_SH" rosnode list 2> /dev/null | grep -q /pass_recorder && break; sleep 0.5; done
-"$ENV_SH" rosnode list 2> /dev/null | grep -q /pass_recorder || fail "record.launch did not start the recorder"
+# One answer decides (a second query of the master could fail on its own).
+started=0
+while [ $SECONDS -lt $DEADLINE ]; do
+  "$ENV_SH" rosnode list 2> /dev/null | grep -q /pass_recorder && { started=1; break; }
+  sleep 0.5
+done
+[ $started -eq 1 ] || fail "record.launch did not start the recorder within 120 s"
 kill -INT $LP
 wait $LP
 rc=$?
