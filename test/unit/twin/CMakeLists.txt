@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: MIT
-soilbin_add_unit_test(twin_tests SOURCES twin_config_test.cpp twin_pass_set_test.cpp measured_pass_test.cpp LIBS soilbin_twin_replay soilbin_compare)
+soilbin_add_unit_test(twin_tests SOURCES twin_config_test.cpp twin_pass_set_test.cpp measured_pass_test.cpp evaluation_cache_test.cpp LIBS soilbin_twin_replay soilbin_compare)
 # The diagnosis loop on the real DEM (tiny bed; a few minutes on two cores). Its cases share
 # one memoised twin, so the executable runs as one test (not one process per case). The
 # example effect of README "Add a physical effect" is compiled into this test only.
