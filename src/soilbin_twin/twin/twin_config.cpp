@@ -26,10 +26,10 @@ TwinConfig TwinConfig::loadFile(const std::string& path) {
   auto meshes = [&](const std::string& key, bool required) {
     std::vector<std::string> out;
     if (!required && !n.has(key)) return out;  // absent: nothing for finish() to report
-    const YAML::Node list = n.raw(key);
-    if (!list.IsSequence() || (required && list.size() == 0))
-      throw n.error(key, required ? "must be a non-empty list of STL files" : "must be a list of STL files");
-    for (const auto& item : list) out.push_back(resolve(key, item.as<std::string>()));
+    if (!n.raw(key).IsSequence()) throw n.error(key, required ? "must be a non-empty list of STL files" : "must be a list of STL files");
+    const auto files = n.texts(key);  // a map or a list among the entries is named with its line
+    if (required && files.empty()) throw n.error(key, "must be a non-empty list of STL files");
+    for (const auto& f : files) out.push_back(resolve(key, f));
     return out;
   };
   c.measured_meshes = meshes("measured_meshes", true);

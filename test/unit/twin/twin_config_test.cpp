@@ -48,7 +48,7 @@ TEST(TwinConfig, InvalidFixturesNameTheKey) {
     }
     ++n;
   }
-  EXPECT_EQ(n, 3);
+  EXPECT_EQ(n, 4);
 }
 
 core::PassRecord syntheticPass(const std::string& tool, double to_x_m) {
