@@ -144,16 +144,24 @@ namespace {
 /// particles are added or removed later.
 SimulationConfig sceneConfig(const SceneConfig& sc, double factor) {
   SimulationConfig cfg = sc.simulation;
-  if (cfg.time_step_s <= 0) {
-    const auto& m = sc.materials.material(sc.materials.index(sc.bed.particle_material));
-    cfg.time_step_s = cfg.time_step_fraction_of_rayleigh *
-                      rayleighTimeStep(sc.bed.radius_min_m, m.density_kg_per_m3, m.shear_modulus_pa, m.poisson_ratio);
-  }
-  cfg.time_step_s *= factor;
+  cfg.time_step_s = sceneTimeStep(sc) * factor;
   return cfg;
 }
 
 }  // namespace
+
+double sceneTimeStep(const SceneConfig& sc) {
+  if (sc.simulation.time_step_s > 0) return sc.simulation.time_step_s;
+  const auto& m = sc.materials.material(sc.materials.index(sc.bed.particle_material));
+  return sc.simulation.time_step_fraction_of_rayleigh *
+         rayleighTimeStep(sc.bed.radius_min_m, m.density_kg_per_m3, m.shear_modulus_pa, m.poisson_ratio);
+}
+
+int bedParticleCount(const BedConfig& b) {
+  if (b.particle_count > 0) return b.particle_count;
+  const double vol = b.particle_shape == "paper_clump" ? ClumpTemplate::paperSoilClump(1.0).unionVolume() : meanSphereVolume(b);
+  return std::max(1, static_cast<int>(std::llround(b.fill_height_m * b.box_m.x() * b.box_m.y() * b.estimated_solid_fraction / vol)));
+}
 
 std::unique_ptr<Simulation> makeSimulation(const SceneConfig& sc, double factor) {
   auto sim = std::make_unique<Simulation>(sc.materials, sceneConfig(sc, factor), sc.makeEffects());
@@ -219,13 +227,7 @@ BedReport measureBed(const Simulation& sim, const BedConfig& b) {
 BedReport depositBed(const SceneConfig& sc, Simulation& sim) {
   const auto& b = sc.bed;
   Rng rng(b.seed);
-  int count = b.particle_count;
-  if (count == 0) {
-    double vol = meanSphereVolume(b);
-    if (b.particle_shape == "paper_clump")
-      vol = ClumpTemplate::paperSoilClump(1.0).unionVolume();
-    count = std::max(1, static_cast<int>(std::llround(b.fill_height_m * b.box_m.x() * b.box_m.y() * b.estimated_solid_fraction / vol)));
-  }
+  const int count = bedParticleCount(b);
   insertRandom(sc, sim, count, Eigen::Vector3d::Zero(), b.box_m, 0.0, rng);
   double ztop = 0.0;
   for (int i = 0; i < sim.sphereCount(); ++i) ztop = std::max(ztop, sim.positions()[i].z());

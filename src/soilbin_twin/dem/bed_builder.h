@@ -46,6 +46,13 @@ struct BedReport {
   bool from_cache = false;
 };
 
+/// The scene's tool-phase step [s]: time_step_s, or time_step_fraction_of_rayleigh x T_R
+/// of the bed's radius_min_m in the particle material.
+double sceneTimeStep(const SceneConfig& scene);
+/// Bodies the bed deposits: particle_count, or fill_height_m x box area x
+/// estimated_solid_fraction / mean body volume (at least 1).
+int bedParticleCount(const BedConfig& bed);
+
 /// Engine, materials and walls for a scene (no particles yet). The step is time_step_s, or
 /// time_step_fraction_of_rayleigh x T_R of the bed's radius_min_m (fixed, so it does not
 /// drift when particles are added later); `time_step_factor` multiplies it (deposition may

@@ -1,5 +1,7 @@
 # SPDX-License-Identifier: MIT
 soilbin_add_unit_test(twin_tests SOURCES twin_config_test.cpp twin_pass_set_test.cpp measured_pass_test.cpp LIBS soilbin_twin_replay soilbin_compare)
+# The LIGGGHTS deck of a scene; its run cases need liggghts and mpirun (skipped without them).
+soilbin_add_unit_test(liggghts_deck_tests SOURCES liggghts_deck_test.cpp LIBS soilbin_twin_replay)
 # The diagnosis loop on the real DEM (tiny bed; a few minutes on two cores). Its cases share
 # one memoised twin, so the executable runs as one test (not one process per case). The
 # example effect of README "Add a physical effect" is compiled into this test only.

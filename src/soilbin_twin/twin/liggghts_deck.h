@@ -1,0 +1,119 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// \file
+/// A self-contained LIGGGHTS-PUBLIC 3.8 job folder for a DEM scene of ours (issue #16): the
+/// deck `in.scene` (box and walls, materials, contact model, deposition and settling of the
+/// bed, the tool meshes with their motion, the tool force and a particle dump) and the tool
+/// STL files. LIGGGHTS is GPL: it is only ever run as a separate process
+/// (liggghts_run.h); nothing here links or copies it.
+///
+/// The mapping of our settings onto LIGGGHTS keywords is listed in docs/LIGGGHTS.md and in
+/// the deck's `mapping.txt`; every setting with no LIGGGHTS counterpart is refused with a
+/// LiggghtsRefusal naming the file, the key and the value.
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "soilbin_twin/core/yaml_config.h"
+#include "soilbin_twin/dem/scene_config.h"
+#include "soilbin_twin/dem/triangle_mesh.h"
+
+namespace soilbin_twin::twin {
+
+/// A setting of ours that LIGGGHTS cannot express: `file: key 'KEY' = 'VALUE' has no
+/// LIGGGHTS counterpart: WHY`.
+class LiggghtsRefusal : public core::ConfigError {
+ public:
+  LiggghtsRefusal(std::string file, std::string key, std::string value, const std::string& why);
+  std::string file, key, value;
+};
+
+/// Prescribed tool velocity, piecewise constant: velocity_mps[i] from time_s[i] until
+/// time_s[i + 1] (the last one to the end). Time since the tool phase started [s].
+/// One segment becomes `fix move/mesh ... linear`, several `linear/variable`.
+struct LiggghtsMotion {
+  std::vector<double> time_s{0.0};
+  std::vector<Eigen::Vector3d> velocity_mps{Eigen::Vector3d::Zero()};
+
+  static LiggghtsMotion constant(const Eigen::Vector3d& velocity_mps);
+  /// From a motion table of positions p(t) (e.g. the measured cart): segment i moves from
+  /// p[i] to p[i + 1] in t[i + 1] - t[i], so the position is interpolated linearly. t[0]
+  /// becomes time 0. Throws std::invalid_argument unless t increases strictly (>= 2 rows).
+  static LiggghtsMotion fromPositions(const std::vector<double>& t_s, const std::vector<Eigen::Vector3d>& p_m);
+  /// Displacement after `duration_s` [m].
+  Eigen::Vector3d displacement(double duration_s) const;
+  /// Empty when valid, else the problems (time_s[0] = 0, increasing, sizes equal, finite).
+  std::vector<std::string> validate() const;
+};
+
+/// One rigid tool mesh (vertices in the tool frame [m]).
+struct LiggghtsTool {
+  std::string name;               ///< fix id and STL file stem: letters, digits, '_'
+  dem::TriangleMesh mesh;
+  bool measured = true;           ///< its force goes into the force file
+  std::string material;           ///< empty: the bed's wall_material
+};
+
+/// What to write: a scene, its tools and the run plan.
+struct LiggghtsJob {
+  dem::SceneConfig scene;
+  std::vector<LiggghtsTool> tools;       ///< at least one measured
+  /// Tool-frame origin at the start of the tool phase, box frame: x and y [m], z [m]
+  /// relative to the settled surface (the mean column top that dem::measureBed computes,
+  /// evaluated by the deck), e.g. -0.065 for an HP tip 65 mm deep.
+  Eigen::Vector3d tool_start_m = Eigen::Vector3d::Zero();
+  LiggghtsMotion motion;
+  double tool_time_s = 0.1;        ///< duration of the tool phase [s]
+  /// Force rows: every force_period_s the mean of 10 samples (fix ave/time 10 N/10 N) [s].
+  double force_period_s = 0.001;
+  double dump_period_s = 0.01;     ///< particle dump period in the tool phase [s]; 0: none
+  bool place_sensor = false;       ///< the twin's place_sensor: refused (no multisphere sensor)
+  std::string source;              ///< who asked (twin config file), for messages; may be empty
+};
+
+/// One row of the mapping (mapping.txt, docs/LIGGGHTS.md).
+struct LiggghtsMapping {
+  std::string ours;       ///< our key, e.g. "pairs[sandy_soil,wall_and_tools].static_friction"
+  std::string liggghts;   ///< the LIGGGHTS keyword, e.g. "coefficientFriction[1,2]"
+  double our_value = 0.0;
+  double liggghts_value = 0.0;
+  std::string relation;   ///< "same", or how the value is derived and what differs
+};
+
+/// The job folder's contents.
+struct LiggghtsDeck {
+  std::map<std::string, std::string> files;   ///< file name -> text (in.scene, *.stl, mapping.txt)
+  std::vector<LiggghtsMapping> mapping;
+  std::vector<std::string> atom_types;        ///< material of atom type i + 1
+  double time_step_s = 0.0;                   ///< tool phase step
+  double deposition_time_step_s = 0.0;
+  int particle_count = 0;
+  int64_t tool_steps = 0;
+  int force_every_steps = 0;                  ///< force row period in steps
+  double characteristic_velocity_mps = 0.0;   ///< LIGGGHTS hooke's V (see mapping)
+  std::vector<double> youngs_modulus_pa;      ///< youngsModulus of each atom type (geometry: derived)
+  static constexpr const char* kInput = "in.scene";
+  static constexpr const char* kForceFile = "force_tool.txt";
+  static constexpr const char* kDumpFile = "dump_particles.txt";
+  static constexpr const char* kLogFile = "log.liggghts";
+};
+
+/// Builds the deck. Throws LiggghtsRefusal for a setting with no counterpart and
+/// core::ConfigError for a job that cannot be written (tool path outside the box, bad name).
+LiggghtsDeck makeLiggghtsDeck(const LiggghtsJob& job);
+
+/// Writes every file of `deck` into `dir` (created if missing). Throws std::runtime_error
+/// naming the file that could not be written.
+void writeLiggghtsDeck(const LiggghtsDeck& deck, const std::string& dir);
+
+/// LIGGGHTS hooke's loading stiffness k1 = 16/15 sqrt(R*) Y* (15 m* V^2 / (16 sqrt(R*) Y*))^(1/5)
+/// [N/m] and its inverse: the characteristic velocity V [m/s] that gives stiffness k1.
+double liggghtsHookeStiffness(double r_star_m, double y_star_pa, double m_star_kg, double v_char_mps);
+double liggghtsCharacteristicVelocity(double r_star_m, double y_star_pa, double m_star_kg, double k1_n_per_m);
+
+}  // namespace soilbin_twin::twin
