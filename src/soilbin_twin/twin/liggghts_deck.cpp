@@ -27,6 +27,9 @@ constexpr double kInsertSolidFraction = 0.25;
 constexpr int kMaxSurfaceColumns = 400;
 /// After every thermo_style (which resets it): particles leaving the open top are no error.
 constexpr const char* kThermoModify = "thermo_modify lost ignore norm no flush yes\n";
+/// Motion-table segments whose velocities differ by less than this [m/s] are merged (rounding
+/// of the table's times, not motion).
+constexpr double kSameVelocityMps = 1e-9;
 /// Terms per variable line of a long sum (keeps deck lines short).
 constexpr int kTermsPerLine = 16;
 
@@ -128,6 +131,7 @@ class DeckBuilder {
   std::vector<int> types_;        // our material index of atom type i + 1
   std::vector<bool> is_particle_;
   double z_top_ = 0.0;            // domain top [m]
+  Eigen::Vector2d domain_lo_ = Eigen::Vector2d::Zero(), domain_hi_ = Eigen::Vector2d::Zero();  // domain in x, y [m]
   Bounds tools_;                  // tool meshes in the tool frame, union
 
   [[noreturn]] void refuse(const std::string& file, const std::string& key, const std::string& value, const std::string& why) {
@@ -146,7 +150,7 @@ class DeckBuilder {
       refuse(file_, "bed.particle_shape", sc_.bed.particle_shape,
              "the deck deposits spheres only; clumps (fix multisphere) are not mapped");
     if (job_.place_sensor && sc_.sensor.enabled)
-      refuse(job_.source.empty() ? file_ : job_.source, "place_sensor", "true",
+      refuse(job_.source.empty() ? file_ : job_.source, "twin.place_sensor", "true",
              "the buried displacement sensor is a clump; the deck has no sensor (set place_sensor: false)");
     if (job_.tools.empty()) throw core::ConfigError(jobName() + ": the LIGGGHTS deck needs at least one tool mesh");
     if (std::none_of(job_.tools.begin(), job_.tools.end(), [](const LiggghtsTool& t) { return t.measured; }))
@@ -199,17 +203,18 @@ class DeckBuilder {
         throw core::ConfigError(jobName() + ": tool name '" + t.name + "' must be letters, digits and '_'");
       for (const auto& v : t.mesh.vertices()) tools_.add(v);
     }
-    // the swept bounds in x and y must stay inside the box (the walls are at its faces)
+    // the domain covers the tool's swept bounds (the walls stay at the box faces): the HP body
+    // reaches behind the box, as in our engine, where the walls are planes too
     Bounds path;
     path.add(Eigen::Vector3d::Zero());
     for (double t : job_.motion.time_s) path.add(job_.motion.displacement(std::min(t, job_.tool_time_s)));
     path.add(job_.motion.displacement(job_.tool_time_s));
     const Eigen::Vector3d lo = job_.tool_start_m + tools_.lo + path.lo, hi = job_.tool_start_m + tools_.hi + path.hi;
     const auto& box = sc_.bed.box_m;
-    for (int k = 0; k < 2; ++k)
-      if (lo[k] < 0.0 || hi[k] > box[k])
-        throw core::ConfigError(jobName() + ": the tool's path spans " + std::string(1, "xyz"[k]) + " = " + num(lo[k]) + " .. " +
-                                num(hi[k]) + " m, outside the box 0 .. " + num(box[k]) + " m");
+    for (int k = 0; k < 2; ++k) {
+      domain_lo_[k] = std::min(0.0, lo[k] - sc_.bed.radius_max_m);
+      domain_hi_[k] = std::max(box[k], hi[k] + sc_.bed.radius_max_m);
+    }
   }
 
   // ---- deck sections ----------------------------------------------------------------
@@ -225,14 +230,16 @@ class DeckBuilder {
        << "atom_style    granular\natom_modify   map array\nboundary      m m m\nnewton        off\n"
        << "communicate   single vel yes\nunits         si\n"
        << "processors    * 1 1    # split along x only: the bed fills the box's lower part\n"
-       << "region        domain block 0.0 " << num(b.box_m.x()) << " 0.0 " << num(b.box_m.y()) << " 0.0 " << num(z_top_)
-       << " units box\n"
+       << "region        domain block " << num(domain_lo_.x()) << " " << num(domain_hi_.x()) << " " << num(domain_lo_.y()) << " "
+       << num(domain_hi_.y()) << " 0.0 " << num(z_top_) << " units box\n"
        << "create_box    " << types_.size() << " domain\n"
        << "neighbor      " << num(sc_.simulation.neighbor_skin_m) << " bin\nneigh_modify  delay 0\n";
     map("dem.neighbor_skin_m", "neighbor", sc_.simulation.neighbor_skin_m, sc_.simulation.neighbor_skin_m, "same");
     map("bed.box_m.x", "region domain, wall xplane", b.box_m.x(), b.box_m.x(), "same; walls are primitive planes");
     map("bed.box_m.y", "region domain, wall yplane", b.box_m.y(), b.box_m.y(), "same");
     map("bed.box_m.z", "region domain", b.box_m.z(), z_top_, "the domain is taller: room for insert/pack and the tool; open top as ours");
+    if (domain_lo_.x() < 0 || domain_hi_.x() > b.box_m.x() || domain_lo_.y() < 0 || domain_hi_.y() > b.box_m.y())
+      map("tool path outside the box", "region domain", 0.0, 0.0, "the domain reaches the tool's swept bounds; walls stay at the box faces");
   }
 
   double meanVolume() const {
@@ -572,8 +579,10 @@ LiggghtsMotion LiggghtsMotion::fromPositions(const std::vector<double>& t, const
   m.velocity_mps.clear();
   for (size_t i = 0; i + 1 < t.size(); ++i) {
     if (!(t[i + 1] > t[i])) throw std::invalid_argument("motion table: time must increase strictly (row " + std::to_string(i + 1) + ")");
+    const Eigen::Vector3d v = (p[i + 1] - p[i]) / (t[i + 1] - t[i]);
+    if (!m.velocity_mps.empty() && (v - m.velocity_mps.back()).norm() < kSameVelocityMps) continue;  // one segment
     m.time_s.push_back(t[i] - t[0]);
-    m.velocity_mps.push_back((p[i + 1] - p[i]) / (t[i + 1] - t[i]));
+    m.velocity_mps.push_back(v);
   }
   return m;
 }

@@ -43,7 +43,8 @@ struct LiggghtsMotion {
   static LiggghtsMotion constant(const Eigen::Vector3d& velocity_mps);
   /// From a motion table of positions p(t) (e.g. the measured cart): segment i moves from
   /// p[i] to p[i + 1] in t[i + 1] - t[i], so the position is interpolated linearly. t[0]
-  /// becomes time 0. Throws std::invalid_argument unless t increases strictly (>= 2 rows).
+  /// becomes time 0; neighbouring segments of the same velocity (within 1e-9 m/s) are merged.
+  /// Throws std::invalid_argument unless t increases strictly (>= 2 rows).
   static LiggghtsMotion fromPositions(const std::vector<double>& t_s, const std::vector<Eigen::Vector3d>& p_m);
   /// Displacement after `duration_s` [m].
   Eigen::Vector3d displacement(double duration_s) const;
@@ -104,7 +105,8 @@ struct LiggghtsDeck {
 };
 
 /// Builds the deck. Throws LiggghtsRefusal for a setting with no counterpart and
-/// core::ConfigError for a job that cannot be written (tool path outside the box, bad name).
+/// core::ConfigError for a job that cannot be written (no measured tool, bad name or motion).
+/// The simulation domain reaches the tool's swept bounds; the walls stay at the box faces.
 LiggghtsDeck makeLiggghtsDeck(const LiggghtsJob& job);
 
 /// Writes every file of `deck` into `dir` (created if missing). Throws std::runtime_error

@@ -167,24 +167,34 @@ TwinReplay::TwinReplay(TwinConfig config, core::PassRecord measured, dem::SceneC
     findVpPoints();
     return;
   }
+  const PassCrossing crossing = passCrossing(config_, scene_, measured_);
+  t_enter_ = crossing.t_enter_s;
+  t_leave_ = crossing.t_leave_s;
+  x_enter_ = crossing.x_enter_m;
+}
+
+PassCrossing passCrossing(const TwinConfig& config, const dem::SceneConfig& scene, const core::PassRecord& measured) {
+  const auto [start, end] = measured.passBounds();
   // Pass times at which the tool tip enters and leaves the usable part of the box.
-  const double x_in = config_.box_start_bin_x_m + config_.tool_start_box_x_m;
-  const double x_out = config_.box_start_bin_x_m + scene_.bed.box_m.x() - config_.tool_end_margin_m;
+  const double x_in = config.box_start_bin_x_m + config.tool_start_box_x_m;
+  const double x_out = config.box_start_bin_x_m + scene.bed.box_m.x() - config.tool_end_margin_m;
+  PassCrossing c;
   bool entered = false;
-  for (const auto& c : measured_.cart) {
-    if (c.time_s < start.time_s || c.time_s > end.time_s) continue;
-    if (!entered && c.position_m >= x_in) {
+  for (const auto& s : measured.cart) {
+    if (s.time_s < start.time_s || s.time_s > end.time_s) continue;
+    if (!entered && s.position_m >= x_in) {
       entered = true;
-      t_enter_ = c.time_s;
-      x_enter_ = c.position_m;
+      c.t_enter_s = s.time_s;
+      c.x_enter_m = s.position_m;
     }
-    if (entered) t_leave_ = c.time_s;
-    if (entered && c.position_m >= x_out) break;
+    if (entered) c.t_leave_s = s.time_s;
+    if (entered && s.position_m >= x_out) break;
   }
-  if (!entered || t_leave_ - t_enter_ < 10 * config_.output_period_s)
-    throw std::runtime_error(measured_.source + ": the pass does not cross the DEM box (tool must travel bin x " +
+  if (!entered || c.t_leave_s - c.t_enter_s < 10 * config.output_period_s)
+    throw std::runtime_error(measured.source + ": the pass does not cross the DEM box (tool must travel bin x " +
                              std::to_string(x_in) + " .. " + std::to_string(x_out) + " m; scenario " +
-                             config_.source + ")");
+                             config.source + ")");
+  return c;
 }
 
 double TwinReplay::cartXAt(double t) const {

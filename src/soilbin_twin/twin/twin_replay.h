@@ -111,6 +111,16 @@ class TwinReplay {
   std::vector<Row> rows_;
 };
 
+/// The part of a horizontal pass that the scenario's DEM box replays: the pass times at which
+/// the tool tip reaches the box at tool_start_box_x_m and the usable part's end
+/// (tool_end_margin_m before the far wall), and the cart x at entry. Throws
+/// std::runtime_error when the pass does not cross the box for at least 10 output periods.
+struct PassCrossing {
+  double t_enter_s = 0.0, t_leave_s = 0.0;  ///< pass times [s]
+  double x_enter_m = 0.0;                   ///< cart bin x at t_enter_s [m]
+};
+PassCrossing passCrossing(const TwinConfig& config, const dem::SceneConfig& scene, const core::PassRecord& measured);
+
 /// Whole replay from the command line or a test: progress printed through `progress`
 /// (may be empty) every `progress_period_s` of wall time.
 core::TruthRun replayPass(const TwinConfig& config, const core::PassRecord& measured,

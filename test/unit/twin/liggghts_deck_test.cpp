@@ -16,6 +16,8 @@
 #include "soilbin_twin/dem/scene_config.h"
 #include "soilbin_twin/twin/liggghts_deck.h"
 #include "soilbin_twin/twin/liggghts_run.h"
+#include "soilbin_twin/twin/liggghts_scenario.h"
+#include "twin_test_passes.h"
 
 namespace soilbin_twin::twin {
 namespace {
@@ -225,7 +227,7 @@ TEST(LiggghtsDeck, SettingsWithoutCounterpartAreRefusedByFileKeyAndValue) {
   job.scene = dem::loadSceneConfig("test/data/twin/tiny/tiny_scene.yaml");
   job.place_sensor = true;
   job.source = "test/data/twin/tiny/tiny_hp.yaml";
-  EXPECT_NE(refusal(job).find("test/data/twin/tiny/tiny_hp.yaml: key 'place_sensor' = 'true' is refused by the LIGGGHTS deck"),
+  EXPECT_NE(refusal(job).find("test/data/twin/tiny/tiny_hp.yaml: key 'twin.place_sensor' = 'true' is refused by the LIGGGHTS deck"),
             std::string::npos);
   job.place_sensor = false;
   EXPECT_EQ(refusal(job), "");
@@ -244,10 +246,6 @@ TEST(LiggghtsDeck, JobErrorsNameWhatIsWrong) {
     return std::string();
   };
   LiggghtsJob job = tinyJob();
-  job.tool_time_s = 0.2;  // 0.1 m of travel: through the far wall
-  EXPECT_NE(message(job).find("liggghts_deck_test: the tool's path spans x = 0.03 .. 0.14 m, outside the box 0 .. 0.12 m"), std::string::npos)
-      << message(job);
-  job = tinyJob();
   job.tools[0].measured = false;
   EXPECT_NE(message(job).find("no tool mesh is measured"), std::string::npos);
   job = tinyJob();
@@ -260,6 +258,58 @@ TEST(LiggghtsDeck, JobErrorsNameWhatIsWrong) {
   job.motion.time_s = {0.0, 0.0};
   job.motion.velocity_mps.resize(2, Eigen::Vector3d::Zero());
   EXPECT_NE(message(job).find("tool motion: segment start times must increase"), std::string::npos);
+}
+
+TEST(LiggghtsDeck, DomainReachesTheToolPathWallsStayAtTheBox) {
+  LiggghtsJob job = tinyJob();
+  job.tool_start_m.x() = 0.005;
+  job.tools[0].mesh = dem::TriangleMesh::box({-0.05, -0.01, 0.0}, {0.0, 0.01, 0.06});  // body behind the tip, as the HP's
+  job.tool_time_s = 0.2;                                                                // 0.1 m of travel
+  const auto in = makeLiggghtsDeck(job).files.at("in.scene");
+  // x: 0.005 - 0.05 - r_max .. 0.005 + 0.1 + r_max (inside the box's 0.12); y: the box
+  EXPECT_NE(in.find("region        domain block -0.05235 0.12 0 0.08 0.0 "), std::string::npos) << in.substr(0, 1200);
+  EXPECT_NE(in.find("xplane 0.0\n"), std::string::npos);
+  EXPECT_NE(in.find("xplane 0.12\n"), std::string::npos);
+}
+
+TEST(LiggghtsDeck, TwinScenarioAndMeasuredPassBecomeAJob) {
+  const TwinConfig config = TwinConfig::loadFile("test/data/twin/liggghts/deck_hp.yaml");
+  const core::PassRecord pass = test::horizontalPass("hp", 0.3);  // 0.5 m/s from bin x 0 to 0.3
+  const LiggghtsJob job = liggghtsJobForPass(config, pass);
+  ASSERT_EQ(job.tools.size(), 2u);
+  EXPECT_EQ(job.tools[0].name, "hp_cone_0");
+  EXPECT_TRUE(job.tools[0].measured);
+  EXPECT_EQ(job.tools[1].name, "hp_body_1");
+  EXPECT_FALSE(job.tools[1].measured);
+  EXPECT_TRUE(job.tool_start_m.isApprox(Eigen::Vector3d(0.02, 0.04, -0.03)));
+  // the box spans bin x 0.1 .. 0.22: the tip enters at 0.12 and stops 0.03 before the far wall
+  EXPECT_NEAR(job.tool_time_s, 0.14, 0.011);
+  ASSERT_EQ(job.motion.velocity_mps.size(), 1u);  // a constant cart speed is one segment
+  EXPECT_NEAR(job.motion.velocity_mps[0].x(), 0.5, 1e-9);
+  EXPECT_DOUBLE_EQ(job.force_period_s, 0.01);
+  const auto deck = makeLiggghtsDeck(job);
+  const auto& in = deck.files.at("in.scene");
+  EXPECT_EQ(deck.files.count("hp_cone_0.stl") + deck.files.count("hp_body_1.stl"), 2u);
+  EXPECT_NE(in.find("variable tool_fx equal f_tool_hp_cone_0[1]\n"), std::string::npos);  // the cone only
+  EXPECT_NE(in.find("fix tool_move_hp_body_1 all move/mesh mesh tool_hp_body_1 linear 0.5 0 0\n"), std::string::npos);
+  EXPECT_NE(in.find("mesh n_meshes 2 meshes tool_hp_cone_0 tool_hp_body_1\n"), std::string::npos);
+  // the scenarios that place the sensor, and the VP, are refused by file and key
+  const TwinConfig tiny = TwinConfig::loadFile("test/data/twin/tiny/tiny_hp.yaml");
+  try {
+    liggghtsJobForPass(tiny, test::horizontalPass("hp", 1.4));
+    makeLiggghtsDeck(liggghtsJobForPass(tiny, test::horizontalPass("hp", 1.4)));
+    ADD_FAILURE() << "the sensor passed";
+  } catch (const LiggghtsRefusal& e) {
+    EXPECT_EQ(e.file, "test/data/twin/tiny/tiny_hp.yaml");
+    EXPECT_EQ(e.key, "twin.place_sensor");
+  }
+  try {
+    liggghtsJobForPass(TwinConfig::loadFile("test/data/twin/tiny/tiny_vp.yaml"), test::verticalPass(1.25, 0.05));
+    ADD_FAILURE() << "the VP passed";
+  } catch (const LiggghtsRefusal& e) {
+    EXPECT_EQ(e.key, "twin.tool");
+    EXPECT_EQ(e.value, "vp");
+  }
 }
 
 TEST(LiggghtsDeck, CharacteristicVelocityOfTheBenchmarkDecks) {
