@@ -23,7 +23,7 @@ PACKAGES=(
   # tests, benchmarks, screenshots, report
   libgtest-dev libgmock-dev libbenchmark-dev xvfb x11-apps imagemagick
   python3-matplotlib python3-numpy python3-yaml
-  # reference DEM engine for the benchmark
+  # reference DEM engine: the benchmark and the twin's LIGGGHTS jobs (docs/LIGGGHTS.md)
   liggghts openmpi-bin
 )
 

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -30,6 +31,9 @@
 #include "soilbin_twin/compare/pass_signals.h"
 #include "soilbin_twin/compare/diagnosis_loop.h"
 #include "soilbin_twin/twin/evaluation_cache.h"
+#include "soilbin_twin/twin/liggghts_deck.h"
+#include "soilbin_twin/twin/liggghts_run.h"
+#include "soilbin_twin/twin/liggghts_scenario.h"
 #include "soilbin_twin/twin/measured_pass.h"
 #include "soilbin_twin/twin/pass_set.h"
 #include "soilbin_twin/twin/twin_replay.h"
@@ -174,6 +178,32 @@ int twinCommand(const std::string& bag, const std::string& scenario, const std::
   std::printf("run record: %s (%zu rows; bed %g spheres, bulk density %.0f kg/m^3, coordination %.2f)\n", out.c_str(),
               run.x().size(), run.metadata.at("spheres"), run.metadata.at("bulk_density_kg_per_m3"),
               run.metadata.at("coordination_number"));
+  return 0;
+}
+
+/// The scenario on LIGGGHTS (docs/LIGGGHTS.md): writes the job folder, runs it with `ranks`
+/// MPI ranks unless `deck_only`, and writes the tool force as a CSV table to `out`.
+int twinLiggghtsCommand(const std::string& bag, const std::string& scenario, const std::string& job_dir, int ranks,
+                        bool deck_only, const std::string& out) {
+  namespace tw = soilbin_twin::twin;
+  const auto config = tw::TwinConfig::loadFile(scenario);
+  const PassRecord rec = soilbin_twin::bridge::readPassBag(bag);
+  const auto deck = tw::makeLiggghtsDeck(tw::liggghtsJobForPass(config, rec));
+  tw::writeLiggghtsDeck(deck, job_dir);
+  std::fprintf(stderr, "soilbin twin: LIGGGHTS job %s for %s with %s: %d spheres, %lld tool steps of %.4g s (mapping.txt)\n",
+               job_dir.c_str(), bag.c_str(), scenario.c_str(), deck.particle_count, static_cast<long long>(deck.tool_steps),
+               deck.time_step_s);
+  if (deck_only) {
+    std::printf("job folder: %s (run there: mpirun -np N liggghts -in %s)\n", job_dir.c_str(), tw::LiggghtsDeck::kInput);
+    return 0;
+  }
+  const auto run = tw::runLiggghts(job_dir, ranks);
+  const auto rows = tw::readLiggghtsForce(job_dir + "/" + tw::LiggghtsDeck::kForceFile);
+  std::ofstream f(out);
+  f << tw::liggghtsForceCsv(rows);
+  if (!f) throw std::runtime_error("--out '" + out + "': cannot write the force table");
+  std::printf("force table: %s (%zu rows; LIGGGHTS at %d rank%s, %.1f s wall; log %s)\n", out.c_str(), rows.size(), ranks,
+              ranks == 1 ? "" : "s", run.wall_s, run.log_path.c_str());
   return 0;
 }
 
@@ -411,7 +441,15 @@ int main(int argc, char** argv) {
   auto* set_opt = twin_cmd->add_option("--set", twin_set, "pass set (HP with the sensor, sweep, VP)")->check(CLI::ExistingFile);
   scenario_opt->excludes(set_opt);
   twin_cmd->add_option("--vertical", twin_vertical, "vertical (VP) pass bag, with --set")->needs(set_opt)->check(CLI::ExistingFile);
-  twin_cmd->add_option("--out", twin_out, "run record to write (YAML)")->required();
+  twin_cmd->add_option("--out", twin_out, "run record to write (YAML); with --engine liggghts the tool force table (CSV)");
+  std::string twin_engine = "dem", twin_job_dir;
+  int twin_ranks = 1;
+  bool twin_deck_only = false;
+  twin_cmd->add_option("--engine", twin_engine, "dem (ours) or liggghts (LIGGGHTS-PUBLIC as a separate process, with --scenario)")
+      ->capture_default_str()->check(CLI::IsMember({"dem", "liggghts"}));
+  twin_cmd->add_option("--job-dir", twin_job_dir, "LIGGGHTS job folder to write (deck, tool STL, mapping.txt, outputs)");
+  twin_cmd->add_option("--ranks", twin_ranks, "MPI ranks of the LIGGGHTS run (1: no mpirun)")->capture_default_str()->check(CLI::Range(1, 4096));
+  twin_cmd->add_flag("--deck-only", twin_deck_only, "with --engine liggghts: write the job folder, do not run it");
   auto* seed_opt = twin_cmd->add_option("--seed", twin_seed, "bed seed, with --set (non-negative integer)")
                        ->needs(set_opt)->check(CLI::NonNegativeNumber);
   twin_cmd->add_option("--effect", twin_effects, "effect NAME:KEY=VALUE[,KEY=VALUE...], with --set; repeatable")->needs(set_opt);
@@ -460,6 +498,15 @@ int main(int argc, char** argv) {
       return 1;
     }
     if (cmd == "twin") {
+      if (twin_engine == "liggghts") {
+        if (twin_scenario.empty()) throw std::runtime_error("twin --engine liggghts: give --scenario TWIN.yaml (pass sets are not mapped yet)");
+        if (twin_job_dir.empty()) throw std::runtime_error("twin --engine liggghts: give --job-dir DIR");
+        if (!twin_deck_only && twin_out.empty()) throw std::runtime_error("twin --engine liggghts: give --out FORCE.csv (or --deck-only)");
+        if (!twin_deck_only) checkOutputFile(twin_out);
+        return twinLiggghtsCommand(twin_bag, twin_scenario, twin_job_dir, twin_ranks, twin_deck_only, twin_out);
+      }
+      if (!twin_job_dir.empty() || twin_deck_only) throw std::runtime_error("twin: --job-dir and --deck-only go with --engine liggghts");
+      if (twin_out.empty()) throw std::runtime_error("twin: --out RUN.yaml is required");
       checkOutputFile(twin_out);
       if (twin_set.empty()) {
         if (twin_scenario.empty()) throw std::runtime_error("twin: give --scenario TWIN.yaml or --set SET.yaml");

@@ -29,6 +29,13 @@ add_test(NAME ros.launch_exit_status_test
   COMMAND ${_netns} ${CMAKE_CURRENT_SOURCE_DIR}/launch_exit_status_test.sh ${_env} ${CMAKE_BINARY_DIR})
 set_tests_properties(ros.launch_exit_status_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 
+# `soilbin twin --engine liggghts` on the recorded pass: job folder, refusals, a 2-rank run
+# (docs/LIGGGHTS.md; skipped without liggghts or mpirun). No roscore needed.
+add_dependencies(tests soilbin)
+add_test(NAME ros.twin_liggghts_cli_test
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/twin_liggghts_cli_test.sh $<TARGET_FILE:soilbin> ${CMAKE_BINARY_DIR})
+set_tests_properties(ros.twin_liggghts_cli_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+
 # Late sensor motion through the whole chain (record_passes.sh runs itself in the namespace),
 # then the fused trajectory against the truth run (chain_fusion_check).
 add_executable(chain_fusion_check chain_fusion_check.cpp)

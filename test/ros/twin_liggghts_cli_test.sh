@@ -1,0 +1,57 @@
+#!/bin/bash
+# SPDX-License-Identifier: MIT
+# `soilbin twin ... --engine liggghts` (docs/LIGGGHTS.md) on the recorded hidden-effect pass:
+# the sweep scenario's job folder (--deck-only), the HP scenario refused for its buried sensor
+# by file and key, option misuse named, and a short run at 2 MPI ranks on the LIGGGHTS test
+# scene whose force table reads back (skipped, exit 77, without liggghts or mpirun).
+#   twin_liggghts_cli_test.sh SOILBIN_EXE BUILD_DIR
+set -uo pipefail
+SOILBIN="$1"; BUILD="$2"
+SRC="$(cd "$(dirname "$0")/../.." && pwd)"
+WORK="$BUILD/test_twin_liggghts_cli"
+BAG="$SRC/data/hidden_effect/hp_sweep.bag"
+rm -rf "$WORK"; mkdir -p "$WORK"
+fail() { echo "FAIL: $*"; exit 1; }
+expect_error() { # NAME PATTERN ARGS...
+  local name="$1" pattern="$2"; shift 2
+  "$SOILBIN" twin "$@" > "$WORK/$name.out" 2>&1 && fail "$name: exit status 0"
+  grep -qF -- "$pattern" "$WORK/$name.out" || { cat "$WORK/$name.out"; fail "$name: no '$pattern'"; }
+  echo "ok: $name"
+}
+
+"$SOILBIN" twin "$BAG" --scenario "$SRC/config/twin/set_small_sweep.yaml" --engine liggghts --job-dir "$WORK/sweep" \
+  --deck-only > "$WORK/sweep.out" 2>&1 || { cat "$WORK/sweep.out"; fail "sweep --deck-only"; }
+for f in in.scene sweep_small_0.stl mapping.txt; do [ -s "$WORK/sweep/$f" ] || fail "sweep: no $f"; done
+grep -q "linear" "$WORK/sweep/in.scene" || fail "sweep: no tool motion"
+echo "ok: sweep deck"
+
+expect_error hp_sensor "set_small_hp.yaml: key 'twin.place_sensor' = 'true' is refused by the LIGGGHTS deck" \
+  "$BAG" --scenario "$SRC/config/twin/set_small_hp.yaml" --engine liggghts --job-dir "$WORK/hp" --deck-only
+expect_error set "give --scenario TWIN.yaml" "$BAG" --set "$SRC/config/twin/pass_set_small.yaml" --engine liggghts --job-dir "$WORK/set" --out "$WORK/x.csv"
+expect_error no_job_dir "give --job-dir DIR" "$BAG" --scenario "$SRC/config/twin/set_small_sweep.yaml" --engine liggghts --out "$WORK/x.csv"
+expect_error job_dir_dem "--job-dir and --deck-only go with --engine liggghts" \
+  "$BAG" --scenario "$SRC/config/twin/set_small_sweep.yaml" --job-dir "$WORK/x" --out "$WORK/x.yaml"
+
+command -v liggghts > /dev/null && command -v mpirun > /dev/null || { echo "SKIP: liggghts or mpirun not installed"; exit 77; }
+# the HP cone and body, 15 mm deep (the body reaches 30 mm below the axis), moved by the recorded sweep pass (tool: sweep matches the
+# pass) through the 200-sphere test scene placed where the pass crosses; the sweep blade itself
+# is as wide as this 0.08 m box and jams against its side walls
+cat > "$WORK/tiny_sweep.yaml" << YAML
+twin:
+  scene_file: $SRC/test/data/twin/liggghts/deck_scene.yaml
+  tool: sweep
+  measured_meshes: [$SRC/config/tools/hp_cone.stl]
+  other_meshes: [$SRC/config/tools/hp_body.stl]
+  box_start_bin_x_m: 1.14
+  tool_start_box_x_m: 0.02
+  tool_end_margin_m: 0.05
+  tool_depth_override_m: 0.015
+  output_period_s: 0.01
+  place_sensor: false
+YAML
+"$SOILBIN" twin "$BAG" --scenario "$WORK/tiny_sweep.yaml" --engine liggghts --job-dir "$WORK/run" --ranks 2 \
+  --out "$WORK/force.csv" > "$WORK/run.out" 2>&1 || { cat "$WORK/run.out"; fail "run at 2 ranks"; }
+cat "$WORK/run.out"
+head -1 "$WORK/force.csv" | grep -qx "t_s,x_ref_m,fx_n,fy_n,fz_n" || fail "force table header"
+[ "$(wc -l < "$WORK/force.csv")" -ge 5 ] || fail "force table has fewer than 4 rows"
+echo "ok: run at 2 ranks"
