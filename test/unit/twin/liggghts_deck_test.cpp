@@ -254,6 +254,8 @@ TEST(LiggghtsDeck, JobErrorsNameWhatIsWrong) {
   job = tinyJob();
   job.tools[0].material = "steel";
   EXPECT_NE(message(job).find("tool 'tine' names unknown material 'steel'"), std::string::npos);
+  job.tools[0].material = "sandy_soil";
+  EXPECT_NE(message(job).find("tool 'tine' is of the particle material 'sandy_soil'"), std::string::npos);
   job = tinyJob();
   job.motion.time_s = {0.0, 0.0};
   job.motion.velocity_mps.resize(2, Eigen::Vector3d::Zero());
