@@ -182,7 +182,8 @@ int twinCommand(const std::string& bag, const std::string& scenario, const std::
 }
 
 /// The scenario on LIGGGHTS (docs/LIGGGHTS.md): writes the job folder, runs it with `ranks`
-/// MPI ranks unless `deck_only`, and writes the tool force as a CSV table to `out`.
+/// MPI ranks unless `deck_only`, writes the tool force as a CSV table into the job folder and
+/// the run record (truth-run format, as the DEM twin's) to `out`.
 int twinLiggghtsCommand(const std::string& bag, const std::string& scenario, const std::string& job_dir, int ranks,
                         bool deck_only, const std::string& out) {
   namespace tw = soilbin_twin::twin;
@@ -199,11 +200,14 @@ int twinLiggghtsCommand(const std::string& bag, const std::string& scenario, con
   }
   const auto run = tw::runLiggghts(job_dir, ranks);
   const auto rows = tw::readLiggghtsForce(job_dir + "/" + tw::LiggghtsDeck::kForceFile);
-  std::ofstream f(out);
+  const std::string csv = job_dir + "/force_tool.csv";
+  std::ofstream f(csv);
   f << tw::liggghtsForceCsv(rows);
-  if (!f) throw std::runtime_error("--out '" + out + "': cannot write the force table");
-  std::printf("force table: %s (%zu rows; LIGGGHTS at %d rank%s, %.1f s wall; log %s)\n", out.c_str(), rows.size(), ranks,
-              ranks == 1 ? "" : "s", run.wall_s, run.log_path.c_str());
+  if (!f) throw std::runtime_error(csv + ": cannot write the force table");
+  const auto record = tw::liggghtsRunRecord(config, rec, deck, rows);
+  record.save(out);
+  std::printf("run record: %s (%zu rows; force table %s; LIGGGHTS at %d rank%s, %.1f s wall; log %s)\n", out.c_str(),
+              record.x().size(), csv.c_str(), ranks, ranks == 1 ? "" : "s", run.wall_s, run.log_path.c_str());
   return 0;
 }
 
@@ -441,7 +445,7 @@ int main(int argc, char** argv) {
   auto* set_opt = twin_cmd->add_option("--set", twin_set, "pass set (HP with the sensor, sweep, VP)")->check(CLI::ExistingFile);
   scenario_opt->excludes(set_opt);
   twin_cmd->add_option("--vertical", twin_vertical, "vertical (VP) pass bag, with --set")->needs(set_opt)->check(CLI::ExistingFile);
-  twin_cmd->add_option("--out", twin_out, "run record to write (YAML); with --engine liggghts the tool force table (CSV)");
+  twin_cmd->add_option("--out", twin_out, "run record to write (YAML)");
   std::string twin_engine = "dem", twin_job_dir;
   int twin_ranks = 1;
   bool twin_deck_only = false;
@@ -501,7 +505,7 @@ int main(int argc, char** argv) {
       if (twin_engine == "liggghts") {
         if (twin_scenario.empty()) throw std::runtime_error("twin --engine liggghts: give --scenario TWIN.yaml (pass sets are not mapped yet)");
         if (twin_job_dir.empty()) throw std::runtime_error("twin --engine liggghts: give --job-dir DIR");
-        if (!twin_deck_only && twin_out.empty()) throw std::runtime_error("twin --engine liggghts: give --out FORCE.csv (or --deck-only)");
+        if (!twin_deck_only && twin_out.empty()) throw std::runtime_error("twin --engine liggghts: give --out RUN.yaml (or --deck-only)");
         if (!twin_deck_only) checkOutputFile(twin_out);
         return twinLiggghtsCommand(twin_bag, twin_scenario, twin_job_dir, twin_ranks, twin_deck_only, twin_out);
       }

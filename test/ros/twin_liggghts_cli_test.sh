@@ -3,7 +3,7 @@
 # `soilbin twin ... --engine liggghts` (docs/LIGGGHTS.md) on the recorded hidden-effect pass:
 # the sweep scenario's job folder (--deck-only), the HP scenario refused for its buried sensor
 # by file and key, option misuse named, and a short run at 2 MPI ranks on the LIGGGHTS test
-# scene whose force table reads back (skipped, exit 77, without liggghts or mpirun).
+# scene whose force table and run record read back (skipped, exit 77, without liggghts or mpirun).
 #   twin_liggghts_cli_test.sh SOILBIN_EXE BUILD_DIR
 set -uo pipefail
 SOILBIN="$1"; BUILD="$2"
@@ -27,8 +27,8 @@ echo "ok: sweep deck"
 
 expect_error hp_sensor "set_small_hp.yaml: key 'twin.place_sensor' = 'true' is refused by the LIGGGHTS deck" \
   "$BAG" --scenario "$SRC/config/twin/set_small_hp.yaml" --engine liggghts --job-dir "$WORK/hp" --deck-only
-expect_error set "give --scenario TWIN.yaml" "$BAG" --set "$SRC/config/twin/pass_set_small.yaml" --engine liggghts --job-dir "$WORK/set" --out "$WORK/x.csv"
-expect_error no_job_dir "give --job-dir DIR" "$BAG" --scenario "$SRC/config/twin/set_small_sweep.yaml" --engine liggghts --out "$WORK/x.csv"
+expect_error set "give --scenario TWIN.yaml" "$BAG" --set "$SRC/config/twin/pass_set_small.yaml" --engine liggghts --job-dir "$WORK/set" --out "$WORK/x.yaml"
+expect_error no_job_dir "give --job-dir DIR" "$BAG" --scenario "$SRC/config/twin/set_small_sweep.yaml" --engine liggghts --out "$WORK/x.yaml"
 expect_error job_dir_dem "--job-dir and --deck-only go with --engine liggghts" \
   "$BAG" --scenario "$SRC/config/twin/set_small_sweep.yaml" --job-dir "$WORK/x" --out "$WORK/x.yaml"
 
@@ -50,8 +50,10 @@ twin:
   place_sensor: false
 YAML
 "$SOILBIN" twin "$BAG" --scenario "$WORK/tiny_sweep.yaml" --engine liggghts --job-dir "$WORK/run" --ranks 2 \
-  --out "$WORK/force.csv" > "$WORK/run.out" 2>&1 || { cat "$WORK/run.out"; fail "run at 2 ranks"; }
+  --out "$WORK/run.yaml" > "$WORK/run.out" 2>&1 || { cat "$WORK/run.out"; fail "run at 2 ranks"; }
 cat "$WORK/run.out"
-head -1 "$WORK/force.csv" | grep -qx "t_s,x_ref_m,fx_n,fy_n,fz_n" || fail "force table header"
-[ "$(wc -l < "$WORK/force.csv")" -ge 5 ] || fail "force table has fewer than 4 rows"
+head -1 "$WORK/run/force_tool.csv" | grep -qx "t_s,x_ref_m,fx_n,fy_n,fz_n" || fail "force table header"
+[ "$(wc -l < "$WORK/run/force_tool.csv")" -ge 5 ] || fail "force table has fewer than 4 rows"
+grep -q "source: liggghts_twin" "$WORK/run.yaml" || fail "run record: no source"
+grep -q "columns: \[x_m, sweep_force_n\]" "$WORK/run.yaml" || fail "run record: no sweep force column"
 echo "ok: run at 2 ranks"

@@ -41,4 +41,26 @@ LiggghtsJob liggghtsJobForPass(const TwinConfig& config, const core::PassRecord&
   return job;
 }
 
+core::TruthRun liggghtsRunRecord(const TwinConfig& config, const core::PassRecord& measured, const LiggghtsDeck& deck,
+                                 const std::vector<LiggghtsForceRow>& rows) {
+  const PassCrossing crossing = passCrossing(config, dem::loadSceneConfig(config.scene_file), measured);
+  core::TruthRun run;
+  run.source = "liggghts_twin";
+  run.description = "LIGGGHTS twin of " + measured.source + " with " + config.source;
+  run.tool_depth_m = config.tool_depth_override_m >= 0 ? config.tool_depth_override_m : measured.passBounds().first.depth_m;
+  run.metadata["box_start_bin_x_m"] = config.box_start_bin_x_m;
+  run.metadata["spheres"] = deck.particle_count;
+  run.metadata["time_step_s"] = deck.time_step_s;
+  std::vector<double> x{0.0}, f{0.0};
+  for (const auto& r : rows) {
+    const double cart_x = crossing.x_enter_m + (r.x_ref_m - config.tool_start_box_x_m);
+    if (cart_x <= x.back() + 1e-9) continue;  // x must increase, as in TwinReplay's rows
+    x.push_back(cart_x);
+    f.push_back(0.0 - r.force_n.x());  // against +x; 0.0 - keeps a zero force +0
+  }
+  run.setPassColumn("x_m", x);
+  run.setPassColumn(config.tool == "hp" ? "hp_cone_force_n" : "sweep_force_n", f);
+  return run;
+}
+
 }  // namespace soilbin_twin::twin

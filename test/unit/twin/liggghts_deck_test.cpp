@@ -314,6 +314,28 @@ TEST(LiggghtsDeck, TwinScenarioAndMeasuredPassBecomeAJob) {
   }
 }
 
+TEST(LiggghtsDeck, ForceRowsBecomeARunRecordInTheBinFrame) {
+  const TwinConfig config = TwinConfig::loadFile("test/data/twin/liggghts/deck_hp.yaml");
+  const core::PassRecord pass = test::horizontalPass("hp", 0.3);
+  const LiggghtsDeck deck = makeLiggghtsDeck(liggghtsJobForPass(config, pass));
+  // the reference point starts at box x 0.02 (bin x 0.12, where the tip enters); Fx < 0 resists
+  std::vector<LiggghtsForceRow> rows(3);
+  rows[0].x_ref_m = 0.025, rows[0].force_n = Eigen::Vector3d(-2.0, 0.1, 0.2);
+  rows[1].x_ref_m = 0.025;  // no travel: left out, x must increase
+  rows[2].x_ref_m = 0.03, rows[2].force_n = Eigen::Vector3d(-5.0, 0.0, 0.0);
+  const core::TruthRun run = liggghtsRunRecord(config, pass, deck, rows);
+  EXPECT_EQ(run.source, "liggghts_twin");
+  EXPECT_DOUBLE_EQ(run.tool_depth_m, 0.03);
+  EXPECT_EQ(run.metadata.at("spheres"), 200.0);
+  const auto& x = run.x();
+  ASSERT_EQ(x.size(), 3u);  // the rest row at x = 0 and two rows
+  EXPECT_EQ(x[0], 0.0);
+  EXPECT_NEAR(x[1], 0.125, 1e-9);
+  EXPECT_NEAR(x[2], 0.13, 1e-9);
+  const auto f = run.column("hp_cone_force_n");
+  EXPECT_EQ(f, (std::vector<double>{0.0, 2.0, 5.0}));
+}
+
 TEST(LiggghtsDeck, CharacteristicVelocityOfTheBenchmarkDecks) {
   // bench/dem/liggghts/in.materials: V = 0.0452 m/s gives k1 = 1.75e5 N/m between two 7 mm spheres
   const double r = 0.007, m = 2900.0 * 4.0 / 3.0 * M_PI * r * r * r, y = 2.1e9 / (2.0 * (1.0 - 0.16));
