@@ -359,7 +359,8 @@ class DeckBuilder {
           map(key + ".rolling_friction", "coefficientRollingFriction" + t, p->rolling_friction, p->rolling_friction * rollingScale(a, b),
               model.rolling_model == dem::RollingModel::kEpsd
                   ? std::string("same (epsd2: the spring torque capped at mu_r F_n R*)")
-                  : std::string("cdt: x R_i/R* for equal spheres; one torque against the relative rolling instead of ours on each body against its own spin"));
+                  : std::string("cdt: x R_i/R* for equal spheres; one torque against the relative rolling instead of ours on each body against its own spin, "
+                                "which makes our bed looser and much stronger (docs/LIGGGHTS.md, Figures)"));
         map(key + ".cohesion_energy_density_j_per_m3", "cohesionEnergyDensity" + t, p->cohesion_energy_density_j_per_m3,
             p->cohesion_energy_density_j_per_m3 * cohesionScale(a, b),
             std::string("sjkr's lens area instead of ") + area_name + ": scaled by our area / lens area to first order in the overlap");
