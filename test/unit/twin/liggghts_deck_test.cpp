@@ -46,6 +46,13 @@ fs::path freshDir(const std::string& name) {
   return d;
 }
 
+/// Removes a freshDir() folder and its per-process parent once that is empty.
+void removeDir(const fs::path& d) {
+  std::error_code ec;
+  fs::remove_all(d, ec);
+  fs::remove(d.parent_path(), ec);  // fails, harmlessly, while another folder is left in it
+}
+
 std::string readFile(const fs::path& p) {
   std::ifstream in(p);
   std::stringstream s;
@@ -164,7 +171,7 @@ TEST(LiggghtsDeck, MappedKeywordsHoldTheSceneValues) {
   const auto stl = dem::TriangleMesh::readStl((dir / "tine.stl").string());
   EXPECT_EQ(stl.triangleCount(), job.tools[0].mesh.triangleCount());
   EXPECT_EQ(stl.vertexCount(), job.tools[0].mesh.vertexCount());
-  fs::remove_all(dir);
+  removeDir(dir);
 }
 
 TEST(LiggghtsDeck, ModelChoicesMapToTheirKeywords) {
@@ -371,7 +378,7 @@ TEST(LiggghtsRun, TinyDeckRunsAtTwoRanksAndItsForceReadsBack) {
   const std::string csv = liggghtsForceCsv(rows);
   EXPECT_EQ(csv.rfind("t_s,x_ref_m,fx_n,fy_n,fz_n\n", 0), 0u);
   EXPECT_TRUE(fs::is_regular_file(dir / LiggghtsDeck::kDumpFile));
-  fs::remove_all(dir);
+  removeDir(dir);
 }
 
 TEST(LiggghtsRun, DeckErrorQuotesLiggghtsErrorLineAndTheJobFolder) {
@@ -397,7 +404,7 @@ TEST(LiggghtsRun, DeckErrorQuotesLiggghtsErrorLineAndTheJobFolder) {
   } catch (const LiggghtsRunError& e) {
     EXPECT_NE(std::string(e.what()).find(dir.string() + ": LIGGGHTS wrote no force_tool.txt"), std::string::npos) << e.what();
   }
-  fs::remove_all(dir);
+  removeDir(dir);
 }
 
 TEST(LiggghtsRun, MissingBinaryAndMissingDeckAreNamed) {
@@ -423,7 +430,7 @@ TEST(LiggghtsRun, MissingBinaryAndMissingDeckAreNamed) {
   } catch (const LiggghtsRunError& e) {
     EXPECT_NE(std::string(e.what()).find("bad.txt:2: expected 6 numbers"), std::string::npos) << e.what();
   }
-  fs::remove_all(dir.parent_path());
+  removeDir(dir);
 }
 
 }  // namespace
