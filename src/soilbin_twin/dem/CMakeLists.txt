@@ -11,6 +11,7 @@ add_library(soilbin_dem
   motion_profile.cpp
   simulation.cpp
   engine/neighbor_list.cpp
+  engine/active_region.cpp
   engine/geometry_contacts.cpp
   engine/pair_pass.cpp
   engine/clump_integration.cpp

@@ -60,6 +60,7 @@ int Simulation::Impl::pushSphere(const Eigen::Vector3d& p, double rad, int mater
   inv_i.push_back(1.0 / (0.4 * mass * rad * rad));
   geo_rolling.push_back(0.0); mr.push_back(0.0);
   id.push_back(next_id); mat.push_back(material); body.push_back(clump); fresh.push_back(1);
+  if (!frozen.empty()) { frozen.push_back(0); woke.push_back(0); }  // active until the next rebuild decides
   for (int s = 0; s < kGeoSlots; ++s) gkey.push_back(-1);
   ghist.resize(ghist.size() + kGeoSlots * history_size, 0.0);
   idx_of_id.push_back(n() - 1);

@@ -110,6 +110,39 @@ struct SimulationStats {
   int64_t list_entries = 0;        ///< half-list candidate pairs
   int64_t touching_pairs = 0;      ///< particle-particle contacts (last step)
   int64_t geometry_contacts = 0;   ///< particle-wall/mesh contacts (last step)
+  /// Spheres integrated (not frozen by the active region), clump elements included, at
+  /// the last rebuild; every sphere without an active region.
+  int64_t active_spheres = 0;
+  int64_t spheres_woken = 0;     ///< frozen spheres woken by the active region (total)
+  int64_t spheres_refrozen = 0;  ///< active spheres frozen again behind it (total)
+};
+
+/// The active region (issue 14): a box that travels with a tool so that a long bed runs
+/// in bounded time. Spheres outside it are frozen: fixed obstacles, not integrated
+/// (velocity and spin held at zero), without wall or mesh contacts; pairs of two frozen
+/// spheres are left out of the neighbour list (no force, their contact history kept by
+/// particle id and restored when one of them wakes). A pair of an active and a frozen
+/// sphere is evaluated as usual and moves the active one only. Clumps (the sensor) are
+/// always active. The region is evaluated at each neighbour-list rebuild, that is at
+/// least every neighbor_skin_m of tool travel:
+/// - a frozen sphere wakes when its centre is inside the box grown by wake_margin_m;
+/// - an active sphere whose centre is outside the grown box is frozen again only if its
+///   speed and its surface speed r |w| are both below refreeze_below_speed_mps (0: never
+///   frozen again). Enabling the region (setActiveRegion) freezes every sphere outside the
+///   grown box at the next rebuild whatever its speed: enable it on a settled bed.
+/// The box is axis-aligned in the world; with follow_mesh >= 0 its corners are relative
+/// to that mesh body's origin (translation only), else world coordinates.
+struct ActiveRegion {
+  bool enabled = false;
+  int follow_mesh = -1;  ///< mesh index the box follows, or -1: fixed in the world
+  Eigen::Vector3d box_min_m = Eigen::Vector3d::Zero();  ///< lower corner [m]
+  Eigen::Vector3d box_max_m = Eigen::Vector3d::Zero();  ///< upper corner [m], > box_min_m
+  /// Added to the box on every side for waking and re-freezing [m], >= 0: the region is
+  /// updated only at rebuilds, so the margin covers the tool's travel in between.
+  double wake_margin_m = 0.01;
+  double refreeze_below_speed_mps = 0.0;  ///< >= 0; 0: spheres once woken stay active
+  /// Errors naming the bad value and the allowed range; empty if valid (or disabled).
+  std::vector<std::string> validate(int mesh_count) const;
 };
 
 /// The DEM engine (see the file comment).
@@ -146,6 +179,10 @@ class Simulation {
   int removeSpheres(const std::function<bool(const Eigen::Vector3d&, double)>& remove);
   /// Removes a clump and its element spheres.
   void removeClump(int clump);
+  /// Sets (or, with enabled = false, removes: every sphere wakes at the next step) the
+  /// active region; throws std::invalid_argument naming the bad setting and its range.
+  void setActiveRegion(const ActiveRegion& region);
+  const ActiveRegion& activeRegion() const;
 
   // ---- running ------------------------------------------------------------------------
   /// Advances `n` steps. Throws UnstableTimeStepError (time_step.h) before the first step
@@ -171,6 +208,8 @@ class Simulation {
   const std::vector<int32_t>& sphereClump() const;
   /// Storage index of a stable particle id, -1 if removed.
   int indexOfId(int id) const;
+  /// Whether the sphere at storage index i is frozen by the active region (as of the last rebuild).
+  bool isFrozen(int index) const;
   int clumpCount() const;
   /// Pose and velocities of a clump's principal frame.
   BodyKinematics clumpState(int clump) const;
@@ -196,7 +235,8 @@ class Simulation {
   // ---- checkpoints --------------------------------------------------------------------
   /// Writes spheres, clumps, planes, contact history and the neighbour list (versioned
   /// binary file) tagged with `config_key`. Throws if meshes are present (tools are added
-  /// after loading) or the file cannot be written.
+  /// after loading), spheres are frozen by an active region (disable it and step once) or
+  /// the file cannot be written.
   void saveCheckpoint(const std::string& path, uint64_t config_key) const;
   /// Replaces the state by a checkpoint; throws std::runtime_error if the file is missing,
   /// of another version, or tagged with another key. The engine must be empty.

@@ -7,3 +7,4 @@ soilbin_add_unit_test(dem_workflow_test SOURCES workflow_test.cpp LIBS soilbin_d
 soilbin_add_unit_test(dem_effects_test SOURCES effects_test.cpp LIBS soilbin_dem)
 soilbin_add_unit_test(dem_config_test SOURCES config_test.cpp LIBS soilbin_dem)
 soilbin_add_unit_test(dem_pair_kernel_test SOURCES pair_kernel_test.cpp LIBS soilbin_dem)
+soilbin_add_unit_test(dem_active_region_test SOURCES active_region_test.cpp LIBS soilbin_dem)

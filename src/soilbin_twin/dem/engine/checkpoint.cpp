@@ -37,6 +37,9 @@ void getVec(std::istream& i, std::vector<T>& v) {
 void Simulation::saveCheckpoint(const std::string& path, uint64_t key) const {
   const auto& I = *impl_;
   if (!I.meshes.empty()) throw std::runtime_error("saveCheckpoint: tool meshes are present; checkpoints hold beds (spheres, clumps, walls) only");
+  if (I.region.enabled || I.frozen_count > 0)
+    throw std::runtime_error("saveCheckpoint: an active region is set (" + std::to_string(I.frozen_count) +
+                             " spheres frozen); checkpoints do not hold it: disable it and step once first");
   std::ofstream o(path, std::ios::binary | std::ios::trunc);
   if (!o) throw std::runtime_error(path + ": cannot write checkpoint");
   o.write("SBDEMCKP", 8);
@@ -123,6 +126,7 @@ void Simulation::loadCheckpoint(const std::string& path, uint64_t key) {
   I.f.assign(N, Eigen::Vector3d::Zero()); I.t.assign(N, Eigen::Vector3d::Zero());
   I.geo_rolling.assign(N, 0.0); I.mr.assign(N, 0.0);
   I.rebuildIdIndex();
+  if (!I.frozen.empty()) { I.frozen.assign(N, 0); I.woke.assign(N, 0); }  // (a region set before: evaluated at the next rebuild)
   I.list_valid = lv != 0;
   if (I.list_valid) {
     const int64_t M = static_cast<int64_t>(I.nb_i.size());

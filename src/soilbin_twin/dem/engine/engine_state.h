@@ -92,6 +92,23 @@ struct KeyedHistory {
   bool operator<(const KeyedHistory& o) const { return key < o.key; }
 };
 
+// The id key of a pair, the smaller id first, and whether (a, b) is in the other order:
+// a keyed history is oriented from the smaller id, its tangential parts (s > 0) change sign.
+inline uint64_t pairKey(uint32_t a, uint32_t b, bool& flip) {
+  flip = a > b;
+  return (static_cast<uint64_t>(a < b ? a : b) << 32) | (a < b ? b : a);
+}
+inline KeyedHistory keyedHistory(uint32_t a, uint32_t b, const double* h, int hs) {
+  KeyedHistory kh{};
+  bool flip;
+  kh.key = pairKey(a, b, flip);
+  for (int s = 0; s < hs; ++s) kh.h[s] = (flip && s > 0 ? -1.0 : 1.0) * h[s];
+  return kh;
+}
+inline void unkeyHistory(const KeyedHistory& kh, bool flip, double* to, int hs) {
+  for (int s = 0; s < hs; ++s) to[s] = (flip && s > 0 ? -1.0 : 1.0) * kh.h[s];
+}
+
 struct Plane {
   Eigen::Vector3d p, n;
   int material;
@@ -139,6 +156,7 @@ struct IntegrationInputs {
   int na, n;
   bool one_full;      // one accumulator covering every sphere (1 thread): no per-sphere range loop
   bool pair_effects;  // fold the pairs' effect forces into thread 0's sums (foldPairEffects())
+  const uint8_t* frozen;  // per sphere, 1: frozen by the active region, not integrated; nullptr: none frozen
 };
 
 /// Rows [from, e) of a block whose spheres no other thread's accumulator covers are
@@ -252,6 +270,15 @@ struct Simulation::Impl {
   std::vector<uint8_t> touched;  // the entry touched in the last step (its history is live)
   std::vector<engine::KeyedHistory> pending;  // history to carry into the next list by id
 
+  // ---- active region (engine/active_region.cpp; evaluated at each rebuild) -------------
+  ActiveRegion region;
+  bool region_fresh = false;     // set since the last rebuild: freeze outside the box whatever the speed
+  std::vector<uint8_t> frozen;   // per sphere, 1: frozen; empty until a region is first set
+  std::vector<uint8_t> woke;     // per sphere, 1: woken at this rebuild (its dormant pairs come back)
+  int64_t frozen_count = 0;      // spheres frozen now
+  // history of the touching pairs of two frozen spheres (not listed), by particle id, sorted
+  std::vector<engine::KeyedHistory> dormant;
+
   // ---- per-thread scratch ---------------------------------------------------------------
   std::vector<std::vector<Acc>> acc;  // one accumulator array per thread
   int acc_used = 1;                   // threads that filled acc in the last pair pass
@@ -333,6 +360,17 @@ struct Simulation::Impl {
   void usePartition(int T);
   int deferredEnd(int t) const;
 
+  // ---- engine/active_region.cpp: frozen spheres, dormant pair history ------------------
+  // at a rebuild, before the new list: the new frozen set; the history of the old list's
+  // pairs that become frozen-frozen goes to `dormant` (from the old rows when merging)
+  void updateFrozen(bool merge, const std::vector<int32_t>& old_start, const std::vector<int32_t>& old_j,
+                    const std::vector<double>& old_hist, const std::vector<uint8_t>& old_touched);
+  // after the new list has its carried history: woken spheres' dormant pairs restored
+  void restoreDormant();
+  bool listsPair(int i, int j) const {  // frozen-frozen pairs are not listed (new spheres are, for the overlap check)
+    return frozen_count == 0 || !frozen[i] || !frozen[j] || fresh[i] || fresh[j];
+  }
+
   // ---- engine/pair_pass.cpp: pair pass and (fused) integration -------------------------
   void pairSetup();
   void entryConstants();
@@ -345,7 +383,7 @@ struct Simulation::Impl {
   void forcesAndIntegration();
   IntegrationInputs integrationInputs() const;
   void integrateRange(int i0, int i1, const IntegrationInputs& in, Flag& fl, double& md2);
-  template <bool kPairEffects>
+  template <bool kPairEffects, bool kFrozen>
   void integrateRangeT(int i0, int i1, const IntegrationInputs& in, Flag& fl, double& md2);
   void integratePhase(double& md2);
   void integrateDeferred(double& md2);

@@ -99,6 +99,7 @@ int64_t Simulation::Impl::geometryOf(int i, Flag& fl, std::vector<GeoRecord>& re
   int64_t* new_key = sc.new_key;
   double* new_hist = sc.new_hist;
   int64_t count = 0;
+  if (frozen_count > 0 && frozen[i]) return 0;  // a frozen sphere has no wall or mesh contacts (active_region.cpp)
   geo_force[i].setZero();
   geo_torque[i].setZero();
   geo_rolling[i] = 0.0;

@@ -40,12 +40,7 @@ void Simulation::Impl::collectHistory() {
     if (!touched[k]) continue;
     const int i = nb_i[k], j = nb_j[k];
     if (i >= n() || j >= n()) continue;
-    KeyedHistory kh{};
-    const uint32_t a = id[i], b = id[j];
-    const bool flip = a > b;
-    kh.key = (static_cast<uint64_t>(std::min(a, b)) << 32) | std::max(a, b);
-    for (int s = 0; s < history_size; ++s) kh.h[s] = (flip && s > 0 ? -1.0 : 1.0) * hist[k * history_size + s];
-    pending.push_back(kh);
+    pending.push_back(keyedHistory(id[i], id[j], &hist[k * history_size], history_size));
   }
   std::sort(pending.begin(), pending.end());
 }
@@ -58,6 +53,7 @@ void Simulation::Impl::permute(const std::vector<int>& new_to_old) {
   permuteVec(inv_i, new_to_old); permuteVec(geo_rolling, new_to_old); permuteVec(mr, new_to_old);
   permuteVec(id, new_to_old); permuteVec(mat, new_to_old); permuteVec(body, new_to_old);
   permuteVec(fresh, new_to_old);
+  if (!frozen.empty()) { permuteVec(frozen, new_to_old); permuteVec(woke, new_to_old); }
   permuteVec(gkey, new_to_old, kGeoSlots);
   permuteVec(ghist, new_to_old, kGeoSlots * history_size);
   rebuildIdIndex();
@@ -86,7 +82,10 @@ void Simulation::Impl::rebuild() {
   } else if (list_valid) {
     collectHistory();
   }
+  // the active region: who is frozen in the new list (frozen-frozen pairs are not listed)
+  if (region.enabled || frozen_count > 0) updateFrozen(merge, old_start, old_j, old_hist, old_touched);
   const int N = n();
+  stats.active_spheres = N - frozen_count;
   const double skin = cfg.neighbor_skin_m;
   double rmax = 0.0;
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
@@ -150,6 +149,7 @@ void Simulation::Impl::rebuild() {
             const int j = cell_list[s];
             if (j <= i) continue;
             if (body[i] >= 0 && body[i] == body[j]) continue;
+            if (!listsPair(i, j)) continue;
             const double cut = r[i] + r[j] + skin;
             if ((xi - x[j]).squaredNorm() < cut * cut) emit(j);
           }
@@ -194,17 +194,17 @@ void Simulation::Impl::rebuild() {
   if (!pending.empty()) {
 #pragma omp parallel for num_threads(threads) schedule(static)
     for (int64_t k = 0; k < M; ++k) {
-      const uint32_t a = id[nb_i[k]], b = id[nb_j[k]];
-      const bool flip = a > b;
+      bool flip;
       KeyedHistory q;
-      q.key = (static_cast<uint64_t>(std::min(a, b)) << 32) | std::max(a, b);
+      q.key = pairKey(id[nb_i[k]], id[nb_j[k]], flip);
       auto it = std::lower_bound(pending.begin(), pending.end(), q);
       if (it == pending.end() || it->key != q.key) continue;
-      for (int s = 0; s < history_size; ++s) hist[k * history_size + s] = (flip && s > 0 ? -1.0 : 1.0) * it->h[s];
+      unkeyHistory(*it, flip, &hist[k * history_size], history_size);
       touched[k] = 1;
     }
   }
   pending.clear();
+  if (!dormant.empty()) restoreDormant();
   // initial-overlap check of newly added spheres
   for (int64_t k = 0; k < M; ++k) {
     const int i = nb_i[k], j = nb_j[k];

@@ -393,20 +393,26 @@ void Simulation::Impl::forcesAndIntegration() {
 engine::IntegrationInputs Simulation::Impl::integrationInputs() const {  // after the partition of this pass
   const int na = acc_used;
   return IntegrationInputs{dt, cfg.max_speed_mps * cfg.max_speed_mps, cfg.gravity_m_per_s2, na, n(),
-                           na == 1 && acc_lo[0] <= 0 && acc_hi[0] >= n(), pair_effects};
+                           na == 1 && acc_lo[0] <= 0 && acc_hi[0] >= n(), pair_effects,
+                           frozen_count > 0 ? frozen.data() : nullptr};
 }
 
 // Integration of the spheres [i0, i1) (free spheres; clump elements only store their
-// force, torque and rolling torque for integrateClumps()). Reads every thread's
+// force, torque and rolling torque for integrateClumps(); frozen spheres are skipped). Reads every thread's
 // accumulator through acc_ptr, with pair effects thread 0's sums plus the effect forces
 // (foldPairEffects()); flags go to fl, the largest squared displacement since the last
 // rebuild to md2.
 void Simulation::Impl::integrateRange(int i0, int i1, const IntegrationInputs& in, Flag& fl, double& md2) {
-  if (in.pair_effects) integrateRangeT<true>(i0, i1, in, fl, md2);
-  else integrateRangeT<false>(i0, i1, in, fl, md2);
+  if (in.frozen) {  // an active region freezes some spheres (a copy of the loop without the test otherwise)
+    if (in.pair_effects) integrateRangeT<true, true>(i0, i1, in, fl, md2);
+    else integrateRangeT<false, true>(i0, i1, in, fl, md2);
+  } else {
+    if (in.pair_effects) integrateRangeT<true, false>(i0, i1, in, fl, md2);
+    else integrateRangeT<false, false>(i0, i1, in, fl, md2);
+  }
 }
 
-template <bool kPairEffects>
+template <bool kPairEffects, bool kFrozen>
 void Simulation::Impl::integrateRangeT(int i0, int i1, const IntegrationInputs& in, Flag& fl, double& md2) {
   const double h = in.h;
   const Eigen::Vector3d grav = in.grav;
@@ -427,7 +433,12 @@ void Simulation::Impl::integrateRangeT(int i0, int i1, const IntegrationInputs& 
   const double* __restrict IM = inv_m.data();
   const double* __restrict II = inv_i.data();
   const int32_t* __restrict Body = body.data();
+  const uint8_t* __restrict Frozen = in.frozen;
   for (int i = i0; i < i1; ++i) {
+    // frozen (active region): held where it is at rest; the forces of its active
+    // neighbours on it are dropped, it is a fixed obstacle to them
+    if constexpr (kFrozen)
+      if (Frozen[i]) continue;
     Eigen::Vector3d F = FG[i], T = TG[i];
     double Mr = MRG[i];
     if constexpr (kPairEffects) {
