@@ -14,6 +14,11 @@
 // "ITEM: ATOMS" line), so both engines run the very same bed; contact history starts empty.
 // --effect (repeatable) switches a contact effect on for the timed run, on the same bed
 // (a cached bed is deposited without it), e.g. rate_dependent_damping:viscosity_pa_s=1.
+// --tool-depth M: the tine's lower edge M below the surface (default 0.15).
+// --active-region BEHIND,AHEAD (case tool): the active region (simulation.h) follows the
+// tine, from BEHIND m behind its back face to AHEAD m ahead of its front face, over the
+// full width and height; --wake-margin M (default 0.005) and --refreeze MPS (default 0)
+// set its margin and re-freeze speed. The run prints the mean active sphere count.
 #include <omp.h>
 
 #include <chrono>
@@ -32,7 +37,7 @@ int main(int argc, char** argv) {
   std::string scene_path = "config/dem/bench_scene.yaml", cache = "/tmp/soilbin_dem_bench", which = "tool", force_out;
   std::string xyzr;
   std::vector<EffectSpec> effects;
-  double zsurf_arg = 0.32, dt_arg = 0.0;
+  double zsurf_arg = 0.32, dt_arg = 0.0, depth = 0.15, region_behind = -1.0, region_ahead = -1.0, wake_margin = 0.005, refreeze = 0.0;
   int threads = 0, count = 0;
   long steps = 2000;
   for (int i = 1; i + 1 < argc; i += 2) {
@@ -48,6 +53,14 @@ int main(int argc, char** argv) {
     else if (a == "--zsurf") zsurf_arg = std::atof(v.c_str());
     else if (a == "--dt") dt_arg = std::atof(v.c_str());
     else if (a == "--effect") effects.push_back(parseEffectSpec(v));
+    else if (a == "--tool-depth") depth = std::atof(v.c_str());
+    else if (a == "--active-region") {
+      if (std::sscanf(v.c_str(), "%lf,%lf", &region_behind, &region_ahead) != 2 || !(region_behind >= 0) || !(region_ahead >= 0)) {
+        std::fprintf(stderr, "--active-region %s: expected BEHIND,AHEAD in metres, both >= 0\n", v.c_str());
+        return 2;
+      }
+    } else if (a == "--wake-margin") wake_margin = std::atof(v.c_str());
+    else if (a == "--refreeze") refreeze = std::atof(v.c_str());
     else { std::fprintf(stderr, "unknown option %s\n", a.c_str()); return 2; }
   }
   try {
@@ -95,7 +108,7 @@ int main(int argc, char** argv) {
                 sc.materials.material(sc.materials.index(sc.bed.particle_material)).density_kg_per_m3);
     const double dt = sim->timeStep();
     int mesh = -1;
-    const double zsurf = rep.surface_height_m, depth = 0.15, xtool = 0.10, ylo = 0.125, vtool = 0.5;
+    const double zsurf = rep.surface_height_m, xtool = 0.10, ylo = 0.125, vtool = 0.5;
     const double rmax = sc.bed.radius_max_m;
     if (which == "tool") {
       const double zb = zsurf - depth;
@@ -115,6 +128,18 @@ int main(int argc, char** argv) {
       });
       std::printf("tool: tine 10 x 50 mm, lower edge %.4f m (%.2f m below the surface), %d spheres removed, %d left\n", zb, depth,
                   removed, sim->sphereCount());
+      if (region_behind >= 0) {
+        ActiveRegion a;
+        a.enabled = true;
+        a.follow_mesh = mesh;
+        a.box_min_m = Eigen::Vector3d(-region_behind, -10.0, -10.0);
+        a.box_max_m = Eigen::Vector3d(0.01 + region_ahead, 10.0, 10.0);
+        a.wake_margin_m = wake_margin;
+        a.refreeze_below_speed_mps = refreeze;
+        sim->setActiveRegion(a);
+        std::printf("active region: %.3f m behind to %.3f m ahead of the tine, margin %.4f m, re-freeze below %.4g m/s\n",
+                    region_behind, region_ahead, wake_margin, refreeze);
+      }
     } else if (which != "bed") {
       throw std::invalid_argument("--case must be bed or tool");
     }
@@ -129,8 +154,10 @@ int main(int argc, char** argv) {
     const auto w0 = std::chrono::steady_clock::now();
     const std::clock_t c0 = std::clock();
     const auto r0 = sim->stats().neighbor_rebuilds;
+    double active_sum = 0.0;
     for (long s = 1; s <= steps; ++s) {
       sim->step(1);
+      active_sum += static_cast<double>(sim->stats().active_spheres);
       if (mesh >= 0 && s % 10 == 0) {
         acc += sim->meshForce(mesh);
         ++nacc;
@@ -153,13 +180,13 @@ int main(int argc, char** argv) {
     if (effect_names.empty()) effect_names = "none";
     std::printf("RESULT case=%s threads=%d spheres=%d steps=%ld dt=%.5g wall_s=%.3f psteps_per_s=%.4g bytes_per_particle=%.0f "
                 "rebuilds=%lld contacts_per_particle=%.2f list_entries_per_particle=%.2f cpu_s=%.3f psteps_per_cpu_s=%.4g "
-                "state_hash=%016llx effects=%s\n",
+                "state_hash=%016llx effects=%s mean_active_spheres=%.0f\n",
                 which.c_str(), threads > 0 ? threads : omp_get_max_threads(), sim->sphereCount(), steps, dt, wall, ps,
                 sim->bytesPerSphere(), static_cast<long long>(sim->stats().neighbor_rebuilds - r0),
                 static_cast<double>(sim->stats().touching_pairs) / sim->sphereCount(),
                 static_cast<double>(sim->stats().list_entries) / sim->sphereCount(), cpu,
                 static_cast<double>(sim->sphereCount()) * steps / cpu,
-                static_cast<unsigned long long>(sim->stateHash()), effect_names.c_str());
+                static_cast<unsigned long long>(sim->stateHash()), effect_names.c_str(), active_sum / std::max(1L, steps));
     if (mesh >= 0) {
       if (nwin > 0)
         std::printf("TOOLFORCE engine=soilbin window_s=0.09-0.18 mean_fx_n=%.1f mean_fz_n=%.1f mean_abs_f_n=%.1f samples=%d\n",
