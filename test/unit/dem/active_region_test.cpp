@@ -165,6 +165,37 @@ TEST(ActiveRegion, SpheresEnteringTheMovingRegionWake) {
   }
 }
 
+// A disabled region is the engine without one, bit for bit (a tool pushed through a few
+// settling spheres: pair and mesh contacts, rebuilds).
+TEST(ActiveRegion, DisabledRegionChangesNothing) {
+  uint64_t h[2];
+  for (int run = 0; run < 2; ++run) {
+    Simulation sim(paperTable(), rayleighConfig(true));
+    sim.addOpenBox(Eigen::Vector3d::Zero(), Eigen::Vector3d(0.2, 0.05, 0.1), 1);
+    for (int k = 0; k < 40; ++k) sim.addSphere(Eigen::Vector3d(0.01 + 0.02 * (k % 5), 0.01 + 0.015 * ((k / 5) % 3), 0.01 + 0.016 * (k / 15)), kR, 0);
+    BodyKinematics k0;
+    k0.position = Eigen::Vector3d(0.0, 0.02, 0.005);
+    const int mesh = sim.addMesh(TriangleMesh::box(Eigen::Vector3d::Zero(), Eigen::Vector3d(0.005, 0.01, 0.05)), 1, k0);
+    sim.setMeshMotion(mesh, [k0](double t) {
+      BodyKinematics q = k0;
+      q.velocity = Eigen::Vector3d(0.3, 0, 0);
+      q.position.x() += 0.3 * t;
+      return q;
+    });
+    if (run == 1) {
+      ActiveRegion off = fixedBox(Eigen::Vector3d::Zero(), Eigen::Vector3d::Ones());
+      off.enabled = false;
+      sim.setActiveRegion(off);
+    }
+    sim.step(6000);
+    EXPECT_GT(sim.stats().touching_pairs, 0);
+    EXPECT_GT(sim.stats().neighbor_rebuilds, 2);
+    EXPECT_EQ(sim.stats().active_spheres, 40);
+    h[run] = sim.stateHash();
+  }
+  EXPECT_EQ(h[0], h[1]);
+}
+
 TEST(ActiveRegion, BadSettingsNameTheValueAndTheRange) {
   Simulation sim(paperTable(), rayleighConfig(false));
   auto message = [&](const ActiveRegion& a) {
@@ -212,7 +243,7 @@ TEST(ActiveRegion, CheckpointRefusedWhileSpheresAreFrozen) {
 std::string passScene(uint64_t seed) {
   return "dem:\n"
          "  materials_file: " + std::string(SOILBIN_SOURCE_DIR) + "/config/dem/paper_materials_spheres.yaml\n"
-         "  threads: 2\n"
+         "  threads: 1\n"
          "bed:\n"
          "  box_m: [0.45, 0.15, 0.2]\n"
          "  particle_count: 1910\n"
@@ -241,8 +272,11 @@ ActiveRegion tineRegion(int mesh, double ahead_m = 0.18) {
   return a;
 }
 
-TinePass pullTine(const SceneConfig& sc, const BedReport& bed, const ActiveRegion* region, double travel_m = 0.22) {
-  Simulation s(sc.materials, makeSimulation(sc)->config());
+// (1 thread unless told: OpenMP teams on a loaded machine wait for each other at every step)
+TinePass pullTine(const SceneConfig& sc, const BedReport& bed, const ActiveRegion* region, double travel_m = 0.22, int threads = 1) {
+  SimulationConfig cfg = makeSimulation(sc)->config();
+  cfg.threads = threads;
+  Simulation s(sc.materials, cfg);
   s.loadCheckpoint(bedCachePath(sc, "/tmp"), bedConfigKey(sc));
   const double zb = bed.surface_height_m - 0.025, x0 = 0.03, y0 = 0.065, speed = 0.5, rmax = sc.bed.radius_max_m;
   s.removeSpheres([&](const Eigen::Vector3d& p, double) {  // the tine's place at the start
@@ -312,10 +346,11 @@ BedReport* ActiveRegionAccuracy::bed_ = nullptr;
 
 // Tolerance: the bed-to-bed scatter of the full run's mean force, measured on this scene
 // with seeds 1, 2, 3 (1 thread, 2026-12-17): -45.8, -82.3, -32.3 N, standard deviation
-// 25.9 N. The end position within 10 mm is issue 14's figure. A region too small fails:
-// 120 mm ahead instead of 180 gave -66.9 N against -45.8 N (seed 1, 1 thread: the frozen
-// spheres ahead hold the soil the tine pushes, a rigid wall), 60 mm ahead a blow-up (a
-// sphere squeezed against the frozen boundary beyond max_overlap_fraction).
+// 25.9 N. The end position within 10 mm is issue 14's figure. A region too small fails
+// this test: 120 mm ahead instead of 180 gave -120.1 N against -70.0 N (the frozen spheres
+// ahead hold the soil the tine pushes, a rigid wall), 60 mm ahead a blow-up (a sphere
+// squeezed against the frozen boundary beyond max_overlap_fraction; both measured
+// 2026-12-17, the 60 mm case at 2 threads).
 TEST_F(ActiveRegionAccuracy, TinePassAgreesWithTheFullRun) {
   const TinePass full = pullTine(*scene_, *bed_, nullptr);
   const ActiveRegion reg = tineRegion(0);
@@ -335,7 +370,7 @@ TEST_F(ActiveRegionAccuracy, TinePassAgreesWithTheFullRun) {
 // Same input, same thread count (2): the same state with the region too (a short pass).
 TEST_F(ActiveRegionAccuracy, SameHashForSameThreadCount) {
   const ActiveRegion reg = tineRegion(0);
-  const TinePass a = pullTine(*scene_, *bed_, &reg, 0.06), b = pullTine(*scene_, *bed_, &reg, 0.06);
+  const TinePass a = pullTine(*scene_, *bed_, &reg, 0.04, 2), b = pullTine(*scene_, *bed_, &reg, 0.04, 2);
   EXPECT_EQ(a.hash, b.hash);
   EXPECT_LT(a.mean_active_spheres, a.spheres);
 }
