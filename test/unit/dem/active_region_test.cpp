@@ -346,11 +346,13 @@ BedReport* ActiveRegionAccuracy::bed_ = nullptr;
 
 // Tolerance: the bed-to-bed scatter of the full run's mean force, measured on this scene
 // with seeds 1, 2, 3 (1 thread, 2026-12-17): -45.8, -82.3, -32.3 N, standard deviation
-// 25.9 N. The end position within 10 mm is issue 14's figure. A region too small fails
-// this test: 120 mm ahead instead of 180 gave -120.1 N against -70.0 N (the frozen spheres
-// ahead hold the soil the tine pushes, a rigid wall), 60 mm ahead a blow-up (a sphere
-// squeezed against the frozen boundary beyond max_overlap_fraction; both measured
-// 2026-12-17, the 60 mm case at 2 threads).
+// 25.9 N. The end position within 10 mm is issue 14's figure. Measured 2026-12-17 on the
+// bed this test deposits (1 thread): full -45.8 N, active -44.6 N, end positions 4.4 mm
+// apart. A region too small: 60 mm ahead instead of 180 fails the test with a blow-up (a
+// sphere squeezed against the frozen boundary beyond max_overlap_fraction); 120 mm ahead
+// gives -66.9 N, +46 % but inside the scatter on this bed (on a bed deposited at 2 threads
+// it failed: -120.1 N against -70.0 N). The frozen soil ahead is a rigid wall to the soil
+// the tine pushes, so the force rises as the region's front comes closer.
 TEST_F(ActiveRegionAccuracy, TinePassAgreesWithTheFullRun) {
   const TinePass full = pullTine(*scene_, *bed_, nullptr);
   const ActiveRegion reg = tineRegion(0);
