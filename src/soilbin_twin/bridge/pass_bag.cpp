@@ -42,7 +42,7 @@ void readMessages(rosbag::Bag& bag, const std::string& path, const PassTopics& t
     } else if (t == topics.hp_cone || t == topics.vp) {
       if (auto r = m.instantiate<PenetrationResistance>()) {
         core::PassRecord::ForceSample f{r->header.stamp.toSec(), r->force_n, r->depth_m, r->displacement_m,
-                                        r->resistance_pa, r->valid};
+                                        r->resistance_pa, r->valid != 0};
         (t == topics.hp_cone ? rec.hp_cone : rec.vp).push_back(f);
       }
     } else if (t == topics.sweep) {

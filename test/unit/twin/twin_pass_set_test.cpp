@@ -169,8 +169,12 @@ TEST(EffectAdmissibility, UnstableValuesAreFoundBeforeAnyRun) {
   ASSERT_FALSE(changed.empty());
   for (const auto& c : setup.plan.candidates) {
     EXPECT_LE(c.step, c.upper) << c.effect;
-    if (c.effect == "capillary_cohesion") EXPECT_DOUBLE_EQ(c.upper, 250.0);
-    if (c.effect == "depth_compaction") EXPECT_LT(c.upper, 4e7);
+    if (c.effect == "capillary_cohesion") {
+      EXPECT_DOUBLE_EQ(c.upper, 250.0);
+    }
+    if (c.effect == "depth_compaction") {
+      EXPECT_LT(c.upper, 4e7);
+    }
   }
 }
 
