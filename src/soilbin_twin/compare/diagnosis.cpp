@@ -43,6 +43,10 @@ double whitenedChi2(const ResidualVector& d, const NoiseFloor& noise) {
   std::vector<Eigen::Index> use;
   for (std::size_t i = 0; i < d.size(); ++i)
     if (d.valid[i]) use.push_back(static_cast<Eigen::Index>(i));
+  return whitenedChi2On(d, noise, use);
+}
+
+double whitenedChi2On(const ResidualVector& d, const NoiseFloor& noise, const std::vector<Eigen::Index>& use) {
   const auto m = static_cast<Eigen::Index>(use.size());
   if (m == 0) throw std::invalid_argument("whitenedChi2: no valid component");
   if (noise.covariance.rows() != static_cast<Eigen::Index>(d.size()))

@@ -74,5 +74,9 @@ EffectCalibration calibrateEffect(const PassSignals& measured, const TwinRunner&
 
 /// rᵀΣ⁻¹r of a residual vector over its valid components.
 double whitenedChi2(const ResidualVector& d, const NoiseFloor& noise);
+/// The same over the components `use` only (indices into d; model selection compares every
+/// model on one common set). Throws std::invalid_argument when `use` is empty, the sizes
+/// differ or the covariance is not positive definite.
+double whitenedChi2On(const ResidualVector& d, const NoiseFloor& noise, const std::vector<Eigen::Index>& use);
 
 }  // namespace soilbin_twin::compare

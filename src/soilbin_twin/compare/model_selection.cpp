@@ -1,7 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include "soilbin_twin/compare/model_selection.h"
 
-#include <Eigen/Cholesky>
 
 #include <algorithm>
 #include <cmath>
@@ -28,21 +27,6 @@ std::vector<std::string> SelectionConfig::validate() const {
 }
 
 namespace {
-
-/// rᵀΣ⁻¹r of d over the components in `use`.
-double chi2On(const ResidualVector& d, const NoiseFloor& noise, const std::vector<Eigen::Index>& use) {
-  const auto m = static_cast<Eigen::Index>(use.size());
-  Eigen::VectorXd r(m);
-  Eigen::MatrixXd C(m, m);
-  for (Eigen::Index a = 0; a < m; ++a) {
-    r[a] = d.value[use[static_cast<std::size_t>(a)]];
-    for (Eigen::Index b = 0; b < m; ++b)
-      C(a, b) = noise.covariance(use[static_cast<std::size_t>(a)], use[static_cast<std::size_t>(b)]);
-  }
-  const Eigen::LLT<Eigen::MatrixXd> llt(C);
-  if (llt.info() != Eigen::Success) throw std::invalid_argument("model selection: covariance not positive definite");
-  return llt.matrixL().solve(r).squaredNorm();
-}
 
 std::string percent(double p) {
   char b[32];
@@ -145,7 +129,7 @@ SelectionResult selectModel(const PassSignals& measured, const TwinRunner& twin,
   double best_ic = std::numeric_limits<double>::infinity();
   for (auto& m : out.models) {
     if (m.failed) continue;
-    m.chi2 = chi2On(m.residual, diagnosis.noise, use);
+    m.chi2 = whitenedChi2On(m.residual, diagnosis.noise, use);
     m.ic = m.chi2 + m.parameters * out.penalty;
     best_ic = std::min(best_ic, m.ic);
   }

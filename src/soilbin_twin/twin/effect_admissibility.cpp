@@ -8,7 +8,7 @@
 #include <stdexcept>
 
 #include "soilbin_twin/core/yaml_config.h"
-#include "soilbin_twin/dem/time_step.h"
+#include "soilbin_twin/dem/bed_builder.h"
 
 namespace soilbin_twin::twin {
 namespace {
@@ -62,17 +62,7 @@ std::vector<dem::ContactSite> contactSites(const dem::SceneConfig& scene) {
 dem::StabilityLimits stabilityLimits(const dem::SceneConfig& scene) {
   dem::StabilityLimits limits;
   limits.contact_model = scene.simulation.model;
-  limits.time_step_s = scene.simulation.time_step_s;
-  if (limits.time_step_s <= 0.0) {  // the engine's rule: a fraction of the smallest Rayleigh step
-    const auto& soil = scene.materials.material(scene.materials.index(scene.bed.particle_material));
-    double t_r = dem::rayleighTimeStep(scene.bed.radius_min_m, soil.density_kg_per_m3, soil.shear_modulus_pa, soil.poisson_ratio);
-    if (scene.sensor.enabled) {
-      const auto& s = scene.materials.material(scene.materials.index(scene.sensor.material));
-      for (const auto& e : scene.sensor.spheres)
-        t_r = std::min(t_r, dem::rayleighTimeStep(e.radius_m, s.density_kg_per_m3, s.shear_modulus_pa, s.poisson_ratio));
-    }
-    limits.time_step_s = scene.simulation.time_step_fraction_of_rayleigh * t_r;
-  }
+  limits.time_step_s = dem::sceneTimeStep(scene);  // the step the bed and the twin run with
   return limits;
 }
 

@@ -20,10 +20,10 @@ namespace soilbin_twin::twin {
 
 /// The contact kinds of `scene` (spheres of the bed's radius range; the sensor's element
 /// spheres when it has one; walls and tools of the bed's wall material), heights from the
-/// box floor to the box top.
+/// box floor to the box top, the sensor's from the depth where it is placed.
 std::vector<dem::ContactSite> contactSites(const dem::SceneConfig& scene);
-/// The scene's time step (fixed, or its fraction of the smallest Rayleigh step) and contact
-/// model, with the default margins of dem::StabilityLimits.
+/// The scene's time step (dem::sceneTimeStep) and contact model, with the default margins
+/// of dem::StabilityLimits.
 dem::StabilityLimits stabilityLimits(const dem::SceneConfig& scene);
 
 /// One catalog range against the engine's stability on every scene of a pass set.

@@ -1,13 +1,14 @@
 // SPDX-License-Identifier: MIT
 // A diagnosis resumed after an interruption: finished twin evaluations come back from the run
 // directory only when everything they depend on is unchanged, and a change is named. The
-// twin here is a closed-form stand-in (the cache does not look inside an evaluation); the
-// DEM's own resume runs in the e2e test's shared run directory.
+// twin here is a closed-form stand-in: the cache does not look inside an evaluation, and a
+// DEM resume through `soilbin diagnose` is not in the suite (minutes of DEM per run).
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
 #include "soilbin_twin/twin/evaluation_cache.h"
 
@@ -47,22 +48,42 @@ TEST(EvaluationCache, AResumedRunAnswersFromTheRunDirectoryAndNothingElse) {
   const auto base = first({}, 1001);
   const auto with = first(capillary, 1001);
   EXPECT_EQ(runs, 2);
-  // the run is interrupted; a new process with the same inputs resumes
+  // the run is interrupted while storing the baseline: its entry is half written under the
+  // temporary name the cache renames from, so only the capillary run counts as finished
+  std::vector<fs::path> entries;
+  for (const auto& f : fs::directory_iterator(dir)) entries.push_back(f.path());
+  ASSERT_EQ(entries.size(), 2u);
+  fs::path baseline_entry;
+  for (const auto& p : entries) {
+    std::ifstream in(p);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (text.find("capillary") == std::string::npos) baseline_entry = p;
+  }
+  ASSERT_FALSE(baseline_entry.empty());
+  {
+    std::ifstream in(baseline_entry);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::ofstream(baseline_entry.string() + ".part") << text.substr(0, text.size() / 2);
+  }
+  fs::remove(baseline_entry);
+  // a new process with the same inputs resumes
   const auto resumed = cachedTwinRunner(countingTwin(&runs), dir.string(), "digest-A", &hits);
-  EXPECT_EQ(resumed({}, 1001).hp_cpr_pa, base.hp_cpr_pa);
   EXPECT_EQ(resumed(capillary, 1001).hp_cpr_pa, with.hp_cpr_pa);
-  EXPECT_EQ(runs, 2) << "finished evaluations are not run again";
+  EXPECT_EQ(runs, 2) << "a finished evaluation is not run again";
+  EXPECT_EQ(hits, 1);
+  EXPECT_EQ(resumed({}, 1001).hp_cpr_pa, base.hp_cpr_pa);
+  EXPECT_EQ(runs, 3) << "the evaluation cut short is run again, not read half";
+  EXPECT_TRUE(fs::exists(baseline_entry));
+  EXPECT_EQ(resumed({}, 1001).hp_cpr_pa, base.hp_cpr_pa);
   EXPECT_EQ(hits, 2);
   resumed({}, 1002);  // another bed: a new evaluation
-  EXPECT_EQ(runs, 3);
+  EXPECT_EQ(runs, 4);
   // other inputs (another bag, config or engine): nothing is reused
   const auto other = cachedTwinRunner(countingTwin(&runs), dir.string(), "digest-B", &hits);
   other({}, 1001);
   other(capillary, 1001);
-  EXPECT_EQ(runs, 5);
+  EXPECT_EQ(runs, 6);
   EXPECT_EQ(hits, 2);
-  // a write cut short leaves a temporary file, never an entry that answers
-  for (const auto& f : fs::directory_iterator(dir)) EXPECT_EQ(f.path().extension(), ".yaml") << f.path();
 }
 
 TEST(EvaluationCache, ChangedInputsAreNamed) {
