@@ -171,11 +171,19 @@ int twinCommand(const std::string& bag, const std::string& scenario, const std::
   const PassRecord rec = soilbin_twin::bridge::readPassBag(bag);
   std::fprintf(stderr, "soilbin twin: %s with %s (bed cache %s)\n", bag.c_str(), scenario.c_str(),
                config.bed_cache_dir.c_str());
-  const auto run = tw::replayPass(config, rec, [](const tw::TwinProgress& p) {
-    std::fprintf(stderr, "  simulated %.3f / %.3f s (%5.1f %%)  cart x %.3f m  real-time factor %.4f  ETA %.0f s\n",
-                 p.simulated_s, p.total_s, 100.0 * p.fraction, p.cart_bin_x_m, p.real_time_factor, p.eta_s);
+  tw::TwinProgress last;
+  const auto run = tw::replayPass(config, rec, [&last](const tw::TwinProgress& p) {
+    std::fprintf(stderr, "  %s\n", tw::describe(p).c_str());
+    last = p;
   });
   run.save(out);
+  // the cost of the run (bench/paper reads this line)
+  const double wall = std::max(1e-9, last.replay_wall_s);
+  std::printf("cost: bed and tool ready in %.1f s; replay %.1f s wall, %lld steps, %.3g sphere-steps/s, %.3g active "
+              "sphere-steps/s, %.0f of %lld spheres active on average\n",
+              last.prepare_wall_s, last.replay_wall_s, static_cast<long long>(last.steps), last.sphere_steps / wall,
+              last.active_sphere_steps / wall, last.steps > 0 ? last.active_sphere_steps / last.steps : 0.0,
+              static_cast<long long>(last.spheres));
   std::printf("run record: %s (%zu rows; bed %g spheres, bulk density %.0f kg/m^3, coordination %.2f)\n", out.c_str(),
               run.x().size(), run.metadata.at("spheres"), run.metadata.at("bulk_density_kg_per_m3"),
               run.metadata.at("coordination_number"));
@@ -246,8 +254,7 @@ int compareCommand(const std::string& bag, const std::string& twin_path, const s
 }
 
 void printProgress(const std::string& scenario, const soilbin_twin::twin::TwinProgress& p) {
-  std::fprintf(stderr, "  %-5s simulated %.3f / %.3f s (%5.1f %%)  cart x %.3f m  real-time factor %.4f  ETA %.0f s\n",
-               scenario.c_str(), p.simulated_s, p.total_s, 100.0 * p.fraction, p.cart_bin_x_m, p.real_time_factor, p.eta_s);
+  std::fprintf(stderr, "  %-5s %s\n", scenario.c_str(), soilbin_twin::twin::describe(p).c_str());
 }
 
 int twinSetCommand(const std::string& bag, const std::string& vertical_bag, const std::string& set_path,

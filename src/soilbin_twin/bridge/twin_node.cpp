@@ -515,8 +515,7 @@ void TwinNode::run() {
         }
         const auto pr = replay_->progress();
         if (done || wallNow() >= next_progress) {
-          ROS_INFO("twin: simulated %.3f / %.3f s (%5.1f %%)  cart x %.3f m  real-time factor %.4f  ETA %.0f s",
-                   pr.simulated_s, pr.total_s, 100.0 * pr.fraction, pr.cart_bin_x_m, pr.real_time_factor, pr.eta_s);
+          ROS_INFO("twin: %s", twin::describe(pr).c_str());
           next_progress = wallNow() + progress_period_s_;
         }
         if (done) {

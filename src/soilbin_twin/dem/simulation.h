@@ -129,7 +129,9 @@ struct SimulationStats {
 /// - an active sphere whose centre is outside the grown box is frozen again only if its
 ///   speed and its surface speed r |w| are both below refreeze_below_speed_mps (0: never
 ///   frozen again). Enabling the region (setActiveRegion) freezes every sphere outside the
-///   grown box at the next rebuild whatever its speed: enable it on a settled bed.
+///   grown box at the next rebuild whatever its speed: enable it on a settled bed;
+/// - with wake_neighbor_speed_mps > 0, a sphere outside the grown box also wakes (or stays
+///   active) when it touched, in the last list, an active sphere moving faster than that.
 /// The box is axis-aligned in the world; with follow_mesh >= 0 its corners are relative
 /// to that mesh body's origin (translation only), else world coordinates.
 struct ActiveRegion {
@@ -141,6 +143,10 @@ struct ActiveRegion {
   /// updated only at rebuilds, so the margin covers the tool's travel in between.
   double wake_margin_m = 0.01;
   double refreeze_below_speed_mps = 0.0;  ///< >= 0; 0: spheres once woken stay active
+  /// >= 0; 0: off. A sphere outside the box is woken (or kept active) while it touches an
+  /// active sphere faster than this: the moving zone that the tool drives grows beyond the
+  /// box by one sphere per rebuild instead of meeting frozen soil as a rigid wall.
+  double wake_neighbor_speed_mps = 0.0;
   /// Errors naming the bad value and the allowed range; empty if valid (or disabled).
   std::vector<std::string> validate(int mesh_count) const;
 };

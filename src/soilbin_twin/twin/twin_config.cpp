@@ -45,6 +45,18 @@ TwinConfig TwinConfig::loadFile(const std::string& path) {
   c.vp_wall_margin_m = n.number("vp_wall_margin_m", c.vp_wall_margin_m, Range::closed(0.0, 1.0));
   c.vp_cone_area_m2 = n.number("vp_cone_area_m2", c.vp_cone_area_m2, Range::closed(1e-6, 0.1));
   c.vp_record_cone_area_m2 = n.number("vp_record_cone_area_m2", c.vp_record_cone_area_m2, Range::closed(1e-6, 0.1));
+  if (n.has("active_region")) {
+    auto a = n.child("active_region");
+    auto& r = c.active_region;
+    r.enabled = true;
+    r.ahead_m = a.number("ahead_m", Range{0.0, 10.0, true, false});
+    r.behind_m = a.number("behind_m", Range::closed(0.0, 10.0));
+    r.half_width_m = a.number("half_width_m", Range{0.0, 10.0, true, false});
+    r.below_m = a.number("below_m", Range::closed(0.0, 10.0));
+    r.wake_margin_m = a.number("wake_margin_m", r.wake_margin_m, Range::closed(0.0, 1.0));
+    r.refreeze_below_speed_mps = a.number("refreeze_below_speed_mps", r.refreeze_below_speed_mps, Range::closed(0.0, 10.0));
+    r.wake_neighbor_speed_mps = a.number("wake_neighbor_speed_mps", r.wake_neighbor_speed_mps, Range::closed(0.0, 10.0));
+  }
   root.finish();
   return c;
 }

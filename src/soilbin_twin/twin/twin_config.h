@@ -14,6 +14,24 @@ namespace soilbin_twin::twin {
 /// the origin; its x = 0 lies at bin x = `box_start_bin_x_m`, its y centre at bin y = 0
 /// and its settled surface at bin z = 0. A box shorter than the pass replays the part of
 /// the pass that crosses it (the paper's 3 × 0.7 × 0.5 m bed replays the whole section).
+/// The active region of a scenario (`twin.active_region`, issue 14): a box that travels with
+/// the tool (its first measured mesh; the meshes' origin is the tool tip) so that only the
+/// soil near the tool is integrated; spheres outside are frozen obstacles (dem::ActiveRegion).
+/// In the tool's frame (x along the pass, y left, z up): x from -behind_m to +ahead_m, y
+/// within +-half_width_m of the tool's centre line, z from below_m under the tip to the top
+/// of the bed box. Accuracy: README "Active region" and twin_active_region_test.
+struct TwinActiveRegion {
+  bool enabled = false;
+  double ahead_m = 0.0;        ///< soil woken this far ahead of the tool tip [m]
+  double behind_m = 0.0;       ///< ... and kept active this far behind it [m] (covers the tool)
+  double half_width_m = 0.0;   ///< each side of the tool's centre line [m]
+  double below_m = 0.0;        ///< under the tool tip [m]
+  double wake_margin_m = 0.01;            ///< dem::ActiveRegion::wake_margin_m [m]
+  double refreeze_below_speed_mps = 0.01; ///< behind the box, spheres slower than this freeze again [m/s]
+  /// Outside the box, a sphere touching an active one faster than this is woken (0: off) [m/s]
+  double wake_neighbor_speed_mps = 0.0;
+};
+
 struct TwinConfig {
   std::string source;           ///< the file it came from
   std::string scene_file;       ///< DEM scene (config/dem/*.yaml), absolute after loading
@@ -39,6 +57,7 @@ struct TwinConfig {
   /// The run record's VP force is for a cone of this area (the measuring gauge's, config/daq.yaml
   /// vp.projected_area_m2): force_n = CPR_twin · area, so the record plays as a measurement.
   double vp_record_cone_area_m2 = 1.0e-4;
+  TwinActiveRegion active_region;     ///< absent: every sphere is integrated
 
   /// measured_meshes then other_meshes: the order of the tool's meshes in the simulation.
   std::vector<std::string> toolMeshFiles() const {

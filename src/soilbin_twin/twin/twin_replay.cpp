@@ -56,14 +56,18 @@ struct TrenchedBed {
   int clump = -1;
 };
 
+/// The axis-aligned bounding box of a mesh in its body frame (origin at the tool tip).
+Eigen::AlignedBox3d meshBounds(const dem::TriangleMesh& mesh) {
+  Eigen::AlignedBox3d box;
+  for (const auto& v : mesh.vertices()) box.extend(v);
+  return box;
+}
+
 /// Removes the particles inside the (radius-inflated) bounding box of `mesh` placed at
 /// `position`; returns the box's width in y [m].
 double clearFootprint(dem::Simulation& sim, const dem::TriangleMesh& mesh, const Eigen::Vector3d& position) {
-  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e9), hi = -lo;
-  for (const auto& v : mesh.vertices()) {
-    lo = lo.cwiseMin(v + position);
-    hi = hi.cwiseMax(v + position);
-  }
+  const Eigen::AlignedBox3d bounds = meshBounds(mesh);
+  const Eigen::Vector3d lo = bounds.min() + position, hi = bounds.max() + position;
   sim.removeSpheres([&](const Eigen::Vector3d& p, double r) {
     return (p.array() > lo.array() - r).all() && (p.array() < hi.array() + r).all();
   });
@@ -131,6 +135,44 @@ TrenchedBed loadTrenchedBed(const dem::SceneConfig& scene, const std::string& ca
   return out;
 }
 
+/// Refuses an active region that does not hold every tool mesh, or that covers the whole bed.
+void checkActiveRegion(const TwinConfig& config, const dem::SceneConfig& scene) {
+  const TwinActiveRegion& a = config.active_region;
+  const std::string where = config.source + ": twin.active_region.";
+  auto mm = [](double v_m) {  // lengths to the millimetre
+    char text[32];
+    std::snprintf(text, sizeof(text), "%.3f", v_m);
+    return std::string(text);
+  };
+  // The region must hold every tool mesh (their origin is the tool tip) with a particle's
+  // radius to spare: a tool touching frozen soil would push into a rigid wall.
+  const double r = scene.bed.radius_max_m;
+  const auto files = config.toolMeshFiles();
+  for (const auto& f : files) {
+    const Eigen::AlignedBox3d bounds = meshBounds(dem::TriangleMesh::readStl(f));
+    const Eigen::Vector3d lo = bounds.min(), hi = bounds.max();
+    auto refuse = [&](const std::string& key, double value, double needed, const std::string& extent) {
+      throw std::runtime_error(where + key + " = " + core::formatNumber(value) + " leaves part of " + f +
+                               " outside the region: the mesh " + extent + "; allowed: " + key + " >= " +
+                               mm(needed) + " (mesh extent plus one particle radius, " +
+                               core::formatNumber(r) + " m)");
+    };
+    if (hi.x() + r > a.ahead_m) refuse("ahead_m", a.ahead_m, hi.x() + r, "reaches " + mm(hi.x()) + " m ahead of the tool tip");
+    if (-lo.x() + r > a.behind_m) refuse("behind_m", a.behind_m, -lo.x() + r, "reaches " + mm(-lo.x()) + " m behind the tool tip");
+    const double half = std::max(hi.y(), -lo.y());
+    if (half + r > a.half_width_m) refuse("half_width_m", a.half_width_m, half + r, "is " + mm(2 * half) + " m wide");
+    if (-lo.z() + r > a.below_m) refuse("below_m", a.below_m, -lo.z() + r, "reaches " + mm(-lo.z()) + " m below the tool tip");
+  }
+  // A region as large as the bed approximates nothing: the bed is too small for it.
+  const Eigen::Vector3d box = scene.bed.box_m;
+  const double length = a.ahead_m + a.behind_m + 2 * a.wake_margin_m, width = 2 * (a.half_width_m + a.wake_margin_m);
+  if (length >= box.x() && width >= box.y())
+    throw std::runtime_error(config.source + ": twin.active_region: the region (" + mm(length) + " x " + mm(width) +
+                             " m with its wake margin) covers the whole " + core::formatNumber(box.x()) + " x " +
+                             core::formatNumber(box.y()) + " m bed of " + config.scene_file +
+                             ": the bed is too small for the active region; remove twin.active_region or use a longer bed");
+}
+
 }  // namespace
 
 TwinReplay::TwinReplay(TwinConfig config, core::PassRecord measured, dem::SceneConfig scene, TwinModel model)
@@ -149,20 +191,17 @@ TwinReplay::TwinReplay(TwinConfig config, core::PassRecord measured, dem::SceneC
   // Does the tool fit the bed? (again after deposition, against the settled surface)
   const double fill = scene_.bed.fill_height_m;
   for (const auto& f : config_.measured_meshes) {
-    const dem::TriangleMesh mesh = dem::TriangleMesh::readStl(f);
-    Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e9), hi = -lo;
-    for (const auto& v : mesh.vertices()) {
-      lo = lo.cwiseMin(v);
-      hi = hi.cwiseMax(v);
-    }
-    if (hi.y() - lo.y() > scene_.bed.box_m.y())
-      throw std::runtime_error(f + " is " + core::formatNumber(hi.y() - lo.y()) + " m wide: it does not fit the " +
+    const Eigen::AlignedBox3d bounds = meshBounds(dem::TriangleMesh::readStl(f));
+    const double width = bounds.sizes().y();
+    if (width > scene_.bed.box_m.y())
+      throw std::runtime_error(f + " is " + core::formatNumber(width) + " m wide: it does not fit the " +
                                core::formatNumber(scene_.bed.box_m.y()) + " m wide bed of " + config_.scene_file);
   }
   if (config_.tool != "vp" && scene_.bed.particle_count == 0 && tool_depth_m_ >= fill - 0.02)
     throw std::runtime_error("tool depth " + core::formatNumber(tool_depth_m_) + " m does not fit the bed of " +
                              config_.scene_file + " (filled to " + core::formatNumber(fill) +
                              " m; at least 0.02 m of soil must stay below the tool)");
+  if (config_.active_region.enabled) checkActiveRegion(config_, scene_);
   if (config_.tool == "vp") {
     findVpPoints();
     return;
@@ -210,6 +249,7 @@ double TwinReplay::cartXAt(double t) const {
 }
 
 void TwinReplay::prepare() {
+  const double wall_prepare = wallNow();
   std::error_code ec;
   std::filesystem::create_directories(config_.bed_cache_dir, ec);
   if (ec) throw std::runtime_error("bed cache folder '" + config_.bed_cache_dir + "' cannot be made: " + ec.message());
@@ -226,6 +266,7 @@ void TwinReplay::prepare() {
   const double surface = bed_.surface_height_m;
   if (config_.tool == "vp") {
     prepareVpMotion(surface);
+    prepare_wall_s_ = wall_start_s_ - wall_prepare;
     return;
   }
   if (tool_depth_m_ >= surface - 0.02)
@@ -258,8 +299,34 @@ void TwinReplay::prepare() {
   }
   const dem::MotionProfile profile(w);
   for (int m : tool_meshes_) sim_->setMeshMotion(m, [profile](double t) { return profile.at(t); });
+  applyActiveRegion();
   wall_start_s_ = wallNow();
+  prepare_wall_s_ = wall_start_s_ - wall_prepare;
   rows_.clear();
+}
+
+void TwinReplay::applyActiveRegion() {
+  const TwinActiveRegion& a = config_.active_region;
+  if (!a.enabled) return;
+  const Eigen::Vector3d box = scene_.bed.box_m;
+  dem::ActiveRegion region;
+  region.enabled = true;
+  region.follow_mesh = tool_meshes_.front();
+  region.box_min_m = Eigen::Vector3d(-a.behind_m, -a.half_width_m, -a.below_m);
+  region.box_max_m = Eigen::Vector3d(a.ahead_m, a.half_width_m, box.z() + 1.0);  // up through the bed's top
+  region.wake_margin_m = a.wake_margin_m;
+  region.refreeze_below_speed_mps = a.refreeze_below_speed_mps;
+  region.wake_neighbor_speed_mps = a.wake_neighbor_speed_mps;
+  sim_->setActiveRegion(region);
+}
+
+void TwinReplay::sampleActiveSpheres(int64_t steps) {
+  const double active = static_cast<double>(sim_->stats().active_spheres);
+  active_sphere_sum_ += active;
+  ++active_samples_;
+  steps_ += steps;
+  sphere_steps_ += static_cast<double>(steps) * sim_->sphereCount();
+  active_sphere_steps_ += static_cast<double>(steps) * active;
 }
 
 bool TwinReplay::advance() {
@@ -269,6 +336,7 @@ bool TwinReplay::advance() {
   if (pass_t >= t_leave_) return false;
   const int64_t n = std::max<int64_t>(1, std::llround(config_.output_period_s / sim_->timeStep()));
   sim_->step(n);
+  sampleActiveSpheres(n);
   double force = 0.0;
   for (int k = 0; k < measured_mesh_count_; ++k) force += -sim_->meshForce(tool_meshes_[k]).x();  // resists +x
   Row row{cartXAt(t_enter_ + (sim_->time() - sim_t0_)), force, Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity()};
@@ -290,7 +358,25 @@ TwinProgress TwinReplay::progress() const {
   p.real_time_factor = wall > 0 ? p.simulated_s / wall : 0.0;
   p.eta_s = p.real_time_factor > 0 ? std::max(0.0, p.total_s - p.simulated_s) / p.real_time_factor : 0.0;
   p.cart_bin_x_m = rows_.empty() ? x_enter_ : rows_.back().cart_x_m;
+  if (sim_) {
+    p.active_spheres = sim_->stats().active_spheres;
+    p.spheres = sim_->sphereCount();
+  }
+  p.prepare_wall_s = prepare_wall_s_;
+  p.replay_wall_s = wall;
+  p.steps = steps_;
+  p.sphere_steps = sphere_steps_;
+  p.active_sphere_steps = active_sphere_steps_;
   return p;
+}
+
+std::string describe(const TwinProgress& p) {
+  char line[256];
+  std::snprintf(line, sizeof(line),
+                "simulated %.3f / %.3f s (%5.1f %%)  cart x %.3f m  real-time factor %.4f  ETA %.0f s  active %lld / %lld spheres",
+                p.simulated_s, p.total_s, 100.0 * p.fraction, p.cart_bin_x_m, p.real_time_factor, p.eta_s,
+                static_cast<long long>(p.active_spheres), static_cast<long long>(p.spheres));
+  return line;
 }
 
 core::TruthRun TwinReplay::record() const {
@@ -304,6 +390,18 @@ core::TruthRun TwinReplay::record() const {
   run.metadata["spheres"] = bed_.spheres;
   run.metadata["time_step_s"] = sim_ ? sim_->timeStep() : 0.0;
   run.metadata["box_start_bin_x_m"] = config_.box_start_bin_x_m;
+  // Every sphere integrated unless the scenario has an active region (then the mean over the run).
+  run.metadata["simulated_spheres"] = sim_ ? sim_->sphereCount() : 0;  // after the tool's footprint, clump elements included
+  run.metadata["mean_active_spheres"] = active_samples_ > 0 ? active_sphere_sum_ / active_samples_ : run.metadata["simulated_spheres"];
+  if (config_.active_region.enabled) {
+    const auto& a = config_.active_region;
+    run.metadata["active_region_ahead_m"] = a.ahead_m;
+    run.metadata["active_region_behind_m"] = a.behind_m;
+    run.metadata["active_region_half_width_m"] = a.half_width_m;
+    run.metadata["active_region_below_m"] = a.below_m;
+    run.metadata["active_region_refreeze_below_speed_mps"] = a.refreeze_below_speed_mps;
+    run.metadata["active_region_wake_neighbor_speed_mps"] = a.wake_neighbor_speed_mps;
+  }
   if (config_.tool == "vp") {
     // VP force for the measuring cone: the same CPR on vp_record_cone_area_m2.
     run.metadata["vp_push_speed_mps"] = config_.vp_push_speed_mps;
@@ -418,6 +516,7 @@ void TwinReplay::prepareVpMotion(double surface) {
     sim_->setMeshMotion(m, [profile](double time) { return profile.at(time); });
     tool_meshes_.push_back(m);
   }
+  applyActiveRegion();
   wall_start_s_ = wallNow();
 }
 
@@ -425,6 +524,7 @@ bool TwinReplay::advanceVp() {
   if (sim_->time() >= sim_t_end_) return false;
   const int64_t n = std::max<int64_t>(1, std::llround(config_.output_period_s / sim_->timeStep()));
   sim_->step(n);
+  sampleActiveSpheres(n);
   const double t = sim_->time();
   for (auto& p : vp_) {
     if (t < p.t_top_s || t > p.t_bottom_s) continue;

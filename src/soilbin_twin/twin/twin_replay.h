@@ -26,7 +26,16 @@ struct TwinProgress {
   double real_time_factor = 0.0;   ///< simulated seconds per wall second
   double eta_s = 0.0;              ///< wall seconds left at the current rate
   double cart_bin_x_m = 0.0;       ///< measured cart position being replayed [m]
+  int64_t active_spheres = 0;      ///< spheres integrated at the last neighbour rebuild
+  int64_t spheres = 0;             ///< spheres in the bed (with the active region, the rest are frozen)
+  double prepare_wall_s = 0.0;     ///< wall time of prepare(): bed deposited or read, sensor, tool [s]
+  double replay_wall_s = 0.0;      ///< wall time since prepare() [s]
+  int64_t steps = 0;               ///< DEM steps since prepare()
+  double sphere_steps = 0.0;       ///< sum over those steps of the spheres in the simulation
+  double active_sphere_steps = 0.0;  ///< ... of the spheres integrated (active)
 };
+/// The progress line: "simulated 0.120 / 0.800 s ( 15.0 %)  cart x ... ETA 40 s  active 812 / 2400 spheres".
+std::string describe(const TwinProgress& p);
 
 /// What a model version changes in a scenario's scene: extra contact effects (switched on
 /// after the bed is deposited, so every model version replays on the same bed: common
@@ -77,6 +86,11 @@ class TwinReplay {
   void findVpPoints();
   void prepareVpMotion(double surface_m);
   bool advanceVp();
+  /// Sets the scenario's active region on the first tool mesh; throws naming the mesh, its
+  /// extent and the key when the region does not hold the tool, or the bed when the region
+  /// covers all of it.
+  void applyActiveRegion();
+  void sampleActiveSpheres(int64_t steps);
 
   /// One VP push of the twin: where, how deep, when (simulation time), what it measured.
   struct VpPush {
@@ -109,6 +123,11 @@ class TwinReplay {
     Eigen::Quaterniond sensor_q;
   };
   std::vector<Row> rows_;
+  double active_sphere_sum_ = 0.0;  // sum of stats().active_spheres over the output periods
+  int64_t active_samples_ = 0;
+  double prepare_wall_s_ = 0.0;
+  int64_t steps_ = 0;               // steps since prepare()
+  double sphere_steps_ = 0.0, active_sphere_steps_ = 0.0;
 };
 
 /// The part of a horizontal pass that the scenario's DEM box replays: the pass times at which

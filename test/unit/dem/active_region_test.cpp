@@ -130,6 +130,38 @@ TEST(ActiveRegion, ActiveSphereIsPushedBackByAFrozenOne) {
   EXPECT_NEAR(sim.velocities()[b].y(), 0.0, 1e-12);
 }
 
+// The moving zone beyond the box: the same collision as above, with a neighbour list rebuilt
+// about every other step (a tiny skin), so that the rebuilds see the pair in contact. Without
+// wake_neighbor_speed_mps the resting sphere stays frozen; with it, the moving sphere that
+// touches it wakes it and pushes it away (the pair behaves as a free pair).
+TEST(ActiveRegion, SphereTouchedByAMovingOneWakes) {
+  for (double wake : {0.0, 0.1}) {
+    MaterialTable t = paperTable();
+    t.setPair(0, 0, bare(0.6));
+    SimulationConfig c = rayleighConfig(false);
+    c.neighbor_skin_m = 1e-5;
+    Simulation sim(t, c);
+    sim.addSphere(Eigen::Vector3d(0, 0, 0), kR, 0);
+    sim.addSphere(Eigen::Vector3d(2 * kR + 1e-4, 0, 0), kR, 0, Eigen::Vector3d(-0.5, 0, 0));
+    ActiveRegion reg = fixedBox(Eigen::Vector3d(kR, -0.05, -0.05), Eigen::Vector3d(0.1, 0.05, 0.05));
+    reg.wake_neighbor_speed_mps = wake;
+    sim.setActiveRegion(reg);
+    sim.step(3000);
+    const int a = sim.indexOfId(0), b = sim.indexOfId(1);
+    if (wake == 0.0) {
+      EXPECT_TRUE(sim.isFrozen(a));
+      EXPECT_EQ(sim.positions()[a], Eigen::Vector3d::Zero());
+      EXPECT_EQ(sim.stats().spheres_woken, 0);
+    } else {
+      EXPECT_FALSE(sim.isFrozen(a));
+      EXPECT_LT(sim.velocities()[a].x(), -0.05);  // pushed away, as in a free collision
+      EXPECT_LT(sim.positions()[a].x(), -1e-4);
+      EXPECT_GT(sim.velocities()[b].x(), -0.5);   // the moving one was slowed or turned back
+      EXPECT_EQ(sim.stats().spheres_woken, 1);
+    }
+  }
+}
+
 // A tool (a small box, away from the spheres) moves along a row of resting spheres with
 // the region; those the region reaches wake; with a re-freeze speed, those it has left
 // behind (at rest) freeze again, without it they stay active.
@@ -217,6 +249,9 @@ TEST(ActiveRegion, BadSettingsNameTheValueAndTheRange) {
   a.follow_mesh = -1;
   a.refreeze_below_speed_mps = std::nan("");
   EXPECT_NE(message(a).find("refreeze_below_speed_mps = nan must be finite and >= 0"), std::string::npos) << message(a);
+  a.refreeze_below_speed_mps = 0.0;
+  a.wake_neighbor_speed_mps = -0.1;
+  EXPECT_NE(message(a).find("wake_neighbor_speed_mps = -0.1 must be finite and >= 0 (0: off)"), std::string::npos) << message(a);
   ActiveRegion off;  // disabled: not checked
   off.wake_margin_m = -1;
   EXPECT_EQ(message(off), "no error");

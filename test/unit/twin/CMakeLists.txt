@@ -1,5 +1,8 @@
 # SPDX-License-Identifier: MIT
 soilbin_add_unit_test(twin_tests SOURCES twin_config_test.cpp twin_pass_set_test.cpp measured_pass_test.cpp evaluation_cache_test.cpp LIBS soilbin_twin_replay soilbin_compare)
+# The active region of a scenario: its refusals and its accuracy check against the full replay
+# on a 0.5 m bed (a few minutes on one core).
+soilbin_add_unit_test(twin_active_region_tests SOURCES twin_active_region_test.cpp LIBS soilbin_twin_replay)
 # The LIGGGHTS deck of a scene; its run cases need liggghts and mpirun (skipped without them).
 soilbin_add_unit_test(liggghts_deck_tests SOURCES liggghts_deck_test.cpp LIBS soilbin_twin_replay)
 # The diagnosis loop on the real DEM (tiny bed; a few minutes on two cores). Its cases share

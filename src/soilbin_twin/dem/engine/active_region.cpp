@@ -34,6 +34,8 @@ std::vector<std::string> ActiveRegion::validate(int mesh_count) const {
     e.push_back("active region wake_margin_m = " + fmt(wake_margin_m) + " must be finite and >= 0");
   if (!(refreeze_below_speed_mps >= 0) || !std::isfinite(refreeze_below_speed_mps))
     e.push_back("active region refreeze_below_speed_mps = " + fmt(refreeze_below_speed_mps) + " must be finite and >= 0 (0: never)");
+  if (!(wake_neighbor_speed_mps >= 0) || !std::isfinite(wake_neighbor_speed_mps))
+    e.push_back("active region wake_neighbor_speed_mps = " + fmt(wake_neighbor_speed_mps) + " must be finite and >= 0 (0: off)");
   return e;
 }
 
@@ -57,6 +59,29 @@ void Simulation::Impl::updateFrozen(bool merge, const std::vector<int32_t>& old_
     // outside: frozen ones stay frozen; active ones freeze when the region is new, or
     // when slow (a moving sphere frozen would stop dead and lose its momentum)
     next[i] = frozen[i] || region_fresh || (v[i].squaredNorm() < vf2 && r[i] * r[i] * w[i].squaredNorm() < vf2);
+  }
+  // the moving zone beyond the box: a sphere touching (in the old list) an active sphere
+  // faster than wake_neighbor_speed_mps stays or becomes active
+  if (region.enabled && region.wake_neighbor_speed_mps > 0 && !region_fresh) {
+    const double vw2 = region.wake_neighbor_speed_mps * region.wake_neighbor_speed_mps;
+    auto fast = [&](int j) { return !frozen[j] && v[j].squaredNorm() > vw2; };
+    std::vector<uint8_t> pushed(N, 0);
+    auto visit = [&](int i, int j) {
+      if (fast(j)) pushed[i] = 1;
+      if (fast(i)) pushed[j] = 1;
+    };
+    if (merge) {
+      for (int i = 0; i < N; ++i)
+        for (int a = old_start[i]; a < old_start[i + 1]; ++a)
+          if (old_touched[a]) visit(i, old_j[a]);
+    } else {
+      for (const KeyedHistory& kh : pending) {
+        const int i = idx_of_id[kh.key >> 32], j = idx_of_id[kh.key & 0xffffffffu];
+        if (i >= 0 && j >= 0) visit(i, j);
+      }
+    }
+    for (int i = 0; i < N; ++i)
+      if (pushed[i]) next[i] = 0;
   }
   // the old list's touching pairs that become frozen-frozen: their history goes dormant
   const size_t dormant0 = dormant.size();
