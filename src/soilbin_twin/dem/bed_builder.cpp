@@ -278,7 +278,7 @@ ClumpTemplate sensorTemplate(const SceneConfig& sc) {
   return ClumpTemplate("displacement_sensor", sc.sensor.spheres, mat.density_kg_per_m3, sc.sensor.mass_kg);
 }
 
-TrenchReport trenchAndPlace(const SceneConfig& sc, Simulation& sim) {
+TrenchReport trenchAndPlace(const SceneConfig& sc, Simulation& sim, std::optional<bool> confine_settle) {
   const auto& s = sc.sensor;
   const ClumpTemplate tpl = sensorTemplate(sc);
   TrenchReport rep;
@@ -332,7 +332,21 @@ TrenchReport trenchAndPlace(const SceneConfig& sc, Simulation& sim) {
   BedReport settle_rep;
   double ztop = 0.0;
   for (const auto& p : sim.positions()) ztop = std::max(ztop, p.z());
+  const double zone_m = x1 - x0 + 2 * kTrenchSettleMarginM;
+  const bool confine = confine_settle.value_or(zone_m < sc.bed.box_m.x() / 3);
+  if (confine) {  // the bed beyond the zone is at rest: hold it (issue 14, bounded cost)
+    ActiveRegion zone;
+    zone.enabled = true;
+    zone.box_min_m = Eigen::Vector3d(x0 - kTrenchSettleMarginM, -1.0, -1.0);
+    zone.box_max_m = Eigen::Vector3d(x1 + kTrenchSettleMarginM, sc.bed.box_m.y() + 1.0, sc.bed.box_m.z() + 1.0);
+    zone.wake_margin_m = 0.0;
+    sim.setActiveRegion(zone);
+  }
   settle(sc, sim, ztop - zb, settle_rep);
+  if (confine) {
+    sim.setActiveRegion(ActiveRegion{});  // every sphere wakes at the next step
+    sim.step(1);
+  }
   rep.after = measureBed(sim, sc.bed);
   rep.after.settled = settle_rep.settled;
   return rep;

@@ -24,6 +24,7 @@
 #include <Eigen/Core>
 
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "soilbin_twin/dem/scene_config.h"
@@ -90,6 +91,12 @@ ClumpTemplate sensorTemplate(const SceneConfig& scene);
 /// width, from the surface down to depth_m + sensor extent), places the sensor clump with its
 /// centre depth_m below the surface, refills the trench with as many particles as were
 /// removed less the sensor's share, and settles again.
-TrenchReport trenchAndPlace(const SceneConfig& scene, Simulation& sim);
+/// On a long bed (the trench and kTrenchSettleMarginM on each side less than a third of the
+/// box length) only that zone settles: the spheres beyond it, at rest in the settled bed, are
+/// frozen during the settling (Simulation::setActiveRegion) and woken after it.
+/// `confine_settle` forces (true) or forbids (false) that; empty: by the bed's length.
+TrenchReport trenchAndPlace(const SceneConfig& scene, Simulation& sim, std::optional<bool> confine_settle = {});
+/// Soil settled with the trench on each side of it when the settling is confined [m].
+constexpr double kTrenchSettleMarginM = 0.1;
 
 }  // namespace soilbin_twin::dem

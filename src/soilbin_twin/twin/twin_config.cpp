@@ -45,6 +45,7 @@ TwinConfig TwinConfig::loadFile(const std::string& path) {
   c.vp_wall_margin_m = n.number("vp_wall_margin_m", c.vp_wall_margin_m, Range::closed(0.0, 1.0));
   c.vp_cone_area_m2 = n.number("vp_cone_area_m2", c.vp_cone_area_m2, Range::closed(1e-6, 0.1));
   c.vp_record_cone_area_m2 = n.number("vp_record_cone_area_m2", c.vp_record_cone_area_m2, Range::closed(1e-6, 0.1));
+  c.replay_time_step_s = n.number("replay_time_step_s", c.replay_time_step_s, Range::closed(0.0, 1e-3));
   if (n.has("active_region")) {
     auto a = n.child("active_region");
     auto& r = c.active_region;

@@ -58,6 +58,10 @@ struct TwinConfig {
   /// vp.projected_area_m2): force_n = CPR_twin · area, so the record plays as a measurement.
   double vp_record_cone_area_m2 = 1.0e-4;
   TwinActiveRegion active_region;     ///< absent: every sphere is integrated
+  /// > 0: the replay's time step [s] instead of the scene's (the bed is still deposited, and
+  /// the sensor placed, at the scene's). Checked by the engine's stiffness check; its
+  /// accuracy: README "Replay time step" and twin_active_region_tests.
+  double replay_time_step_s = 0.0;
 
   /// measured_meshes then other_meshes: the order of the tool's meshes in the simulation.
   std::vector<std::string> toolMeshFiles() const {

@@ -31,15 +31,17 @@ bool toolInPass(const std::string& scenario_tool, const std::string& pass_tool) 
   return scenario_tool == "vp" && pass_tool == "vp";
 }
 
-/// The settled bed of the scene's base model, then (when any effect is on) the same bed in
-/// an engine with the effects: the checkpoint of the base model loaded into it.
+/// The settled bed of the scene's base model, then (when any effect is on, or the replay has
+/// its own time step) the same bed in an engine with the effects and that step: the
+/// checkpoint of the base model loaded into it.
 std::unique_ptr<dem::Simulation> loadBed(const dem::SceneConfig& scene, const std::string& cache_dir,
-                                         dem::BedReport* report) {
+                                         dem::BedReport* report, double replay_time_step_s) {
   dem::SceneConfig base = scene;
   base.effects.clear();
   auto sim = dem::loadOrDepositBed(base, cache_dir, report);
-  if (scene.effects.empty()) return sim;
-  const dem::SimulationConfig engine = sim->config();
+  if (scene.effects.empty() && replay_time_step_s <= 0) return sim;
+  dem::SimulationConfig engine = sim->config();
+  if (replay_time_step_s > 0) engine.time_step_s = replay_time_step_s;
   sim.reset();
   auto with = std::make_unique<dem::Simulation>(scene.materials, engine, scene.makeEffects());
   with->loadCheckpoint(dem::bedCachePath(base, cache_dir), dem::bedConfigKey(base));
@@ -83,7 +85,7 @@ uint64_t fnv1a(const std::string& text) {
   return h;
 }
 
-TrenchedBed loadTrenchedBed(const dem::SceneConfig& scene, const std::string& cache_dir) {
+TrenchedBed loadTrenchedBed(const dem::SceneConfig& scene, const std::string& cache_dir, double replay_time_step_s) {
   dem::SceneConfig base = scene;
   base.effects.clear();
   std::ostringstream text;
@@ -92,13 +94,15 @@ TrenchedBed loadTrenchedBed(const dem::SceneConfig& scene, const std::string& ca
   text << dem::bedConfigText(base) << "\nsensor " << s.material << " " << s.mass_kg << " " << s.center_xy_m.transpose() << " "
        << s.depth_m << " " << s.trench_length_m;
   for (const auto& e : s.spheres) text << " " << e.offset_m.transpose() << " " << e.radius_m;
+  // a long bed settles only the trench's zone (dem::trenchAndPlace)
+  if (s.trench_length_m + 2 * dem::kTrenchSettleMarginM < base.bed.box_m.x() / 3) text << " settled in its zone";
   const uint64_t key = fnv1a(text.str());
   char name[64];
   std::snprintf(name, sizeof(name), "/trench_%016llx", static_cast<unsigned long long>(key));
   const std::string ckpt = cache_dir + name + ".ckpt", meta = cache_dir + name + ".yaml";
   TrenchedBed out;
   auto bed = dem::loadOrDepositBed(base, cache_dir);  // also gives the replay's engine settings
-  const dem::SimulationConfig engine = bed->config();
+  dem::SimulationConfig engine = bed->config();
   if (!std::filesystem::exists(ckpt) || !std::filesystem::exists(meta)) {
     auto sim = std::move(bed);
     const auto trench = dem::trenchAndPlace(base, *sim);
@@ -130,6 +134,7 @@ TrenchedBed loadTrenchedBed(const dem::SceneConfig& scene, const std::string& ca
   out.after.from_cache = true;
   m.finish();
   bed.reset();
+  if (replay_time_step_s > 0) engine.time_step_s = replay_time_step_s;  // the trench is dug at the bed's step
   out.sim = std::make_unique<dem::Simulation>(scene.materials, engine, scene.makeEffects());
   out.sim->loadCheckpoint(ckpt, key);
   return out;
@@ -256,12 +261,12 @@ void TwinReplay::prepare() {
   if (config_.tool == "hp" && config_.place_sensor) {
     if (!scene_.sensor.enabled)
       throw std::runtime_error(config_.scene_file + ": the HP scenario places the sensor, but the scene has no sensor section");
-    auto trenched = loadTrenchedBed(scene_, config_.bed_cache_dir);
+    auto trenched = loadTrenchedBed(scene_, config_.bed_cache_dir, config_.replay_time_step_s);
     sim_ = std::move(trenched.sim);
     sensor_clump_ = trenched.clump;
     bed_ = trenched.after;
   } else {
-    sim_ = loadBed(scene_, config_.bed_cache_dir, &bed_);
+    sim_ = loadBed(scene_, config_.bed_cache_dir, &bed_, config_.replay_time_step_s);
   }
   const double surface = bed_.surface_height_m;
   if (config_.tool == "vp") {

@@ -404,6 +404,36 @@ TEST_F(ActiveRegionAccuracy, TinePassAgreesWithTheFullRun) {
   EXPECT_EQ(full.mean_active_spheres, full.spheres);
 }
 
+// The trench on a long bed settles only its zone (bed_builder.h, trenchAndPlace): on the bed of
+// the accuracy check, the sensor placed with the settling confined ends where the settling of
+// the whole bed puts it, within 2 mm, the bed's bulk density within 1 %, and after it every
+// sphere is active again (a checkpoint can be written).
+TEST_F(ActiveRegionAccuracy, TrenchSettledInItsZoneLikeTheWholeBed) {
+  const SceneConfig sc = loadSceneConfigString(
+      passScene(1) +
+          "sensor:\n  material: sandy_soil\n  mass_kg: 0.0856\n"
+          "  spheres:\n    - {offset_m: [-0.015, 0.0, 0.0], radius_m: 0.015}\n    - {offset_m: [0.015, 0.0, 0.0], radius_m: 0.015}\n"
+          "  center_xy_m: [0.2, 0.075]\n  depth_m: 0.03\n  trench_length_m: 0.08\n",
+      "active_region_trench", ".");
+  auto place = [&](bool confine) {
+    SimulationConfig cfg = makeSimulation(*scene_)->config();
+    cfg.threads = 1;
+    auto s = std::make_unique<Simulation>(sc.materials, cfg);
+    s->loadCheckpoint(bedCachePath(*scene_, "/tmp"), bedConfigKey(*scene_));
+    const TrenchReport r = trenchAndPlace(sc, *s, confine);
+    return std::make_pair(r, s->clumpState(r.clump).position);
+  };
+  const auto [whole, p_whole] = place(false);
+  const auto [zone, p_zone] = place(true);
+  std::printf("sensor settled at (%.4f, %.4f, %.4f) m in the whole bed, %.2f mm away with the zone only; bulk density %.1f / %.1f kg/m^3\n",
+              p_whole.x(), p_whole.y(), p_whole.z(), 1e3 * (p_zone - p_whole).norm(), whole.after.bulk_density_kg_per_m3,
+              zone.after.bulk_density_kg_per_m3);
+  EXPECT_EQ(zone.removed, whole.removed);
+  EXPECT_EQ(zone.refilled, whole.refilled);
+  EXPECT_LT((p_zone - p_whole).norm(), 0.002);
+  EXPECT_NEAR(zone.after.bulk_density_kg_per_m3, whole.after.bulk_density_kg_per_m3, 0.01 * whole.after.bulk_density_kg_per_m3);
+}
+
 // Same input, same thread count (2): the same state with the region too (a short pass).
 TEST_F(ActiveRegionAccuracy, SameHashForSameThreadCount) {
   const ActiveRegion reg = tineRegion(0);

@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <optional>
 #include <vector>
 #include <filesystem>
@@ -111,8 +112,10 @@ struct ReplaySummary {
 };
 
 ReplaySummary replay(const std::string& scenario, bool with_region, std::optional<uint64_t> bed_seed = {},
-                     std::optional<TwinActiveRegion> region = {}, std::optional<int> threads = {}) {
+                     std::optional<TwinActiveRegion> region = {}, std::optional<int> threads = {},
+                     double replay_time_step_s = 0.0) {
   TwinConfig c = TwinConfig::loadFile(regionFile(scenario));
+  c.replay_time_step_s = replay_time_step_s;
   if (region) c.active_region = *region;
   c.active_region.enabled = with_region;
   TwinModel model;
@@ -156,9 +159,13 @@ struct Ensemble {
   double sensor_end_spread_m = 0.0, mean_sensor_travel_m = 0.0, active_share = 0.0;
 };
 
-Ensemble ensemble(const std::string& scenario, bool with_region) {
+// (memoised: the full replays serve two checks)
+Ensemble ensemble(const std::string& scenario, bool with_region, double replay_time_step_s = 0.0) {
+  static std::map<std::string, Ensemble> done;
+  const std::string key = scenario + (with_region ? " region " : " full ") + std::to_string(replay_time_step_s);
+  if (done.count(key)) return done[key];
   std::vector<ReplaySummary> runs;
-  for (uint64_t bed : kBeds) runs.push_back(replay(scenario, with_region, bed));
+  for (uint64_t bed : kBeds) runs.push_back(replay(scenario, with_region, bed, {}, {}, replay_time_step_s));
   Ensemble e;
   const double n = static_cast<double>(runs.size());
   for (const auto& r : runs) {
@@ -174,7 +181,7 @@ Ensemble ensemble(const std::string& scenario, bool with_region) {
   }
   e.force_scatter_n = std::sqrt(e.force_scatter_n);
   e.sensor_end_spread_m = std::sqrt(e.sensor_end_spread_m);
-  return e;
+  return done[key] = e;
 }
 
 double pooledScatter(const Ensemble& a, const Ensemble& b) {
@@ -217,6 +224,21 @@ TEST(TwinActiveRegionAccuracy, SweepDraughtAgreesWithTheFullReplay) {
   print("sweep", full, active);
   EXPECT_NEAR(active.mean_force_n, full.mean_force_n, pooledScatter(full, active));
   EXPECT_LT(active.active_share, 0.75);
+}
+
+// The configuration of bench/paper: the region and a replay step of 1.8e-5 s, about twice the
+// scenes' 20 % of the Rayleigh step (9.18e-6 s); the engine's stiffness check still sees 23
+// steps per period of the stiffest spring, K2 = K1 / e^2 (docs: README "Replay time step").
+constexpr double kFastStepS = 1.8e-5;
+
+TEST(TwinActiveRegionAccuracy, RegionWithTwiceTheStepAgreesWithTheFullReplay) {
+  for (const std::string scenario : {"region_hp.yaml", "region_sweep.yaml"}) {
+    const Ensemble full = ensemble(scenario, false), fast = ensemble(scenario, true, kFastStepS);
+    print((scenario + ", region and 1.8e-5 s").c_str(), full, fast);
+    EXPECT_NEAR(fast.mean_force_n, full.mean_force_n, pooledScatter(full, fast)) << scenario;
+    if (scenario == "region_hp.yaml")
+      EXPECT_LT((fast.mean_sensor_end_m - full.mean_sensor_end_m).norm(), std::max(0.010, full.sensor_end_spread_m));
+  }
 }
 
 // The floor of any comparison: the same full replay at 1 and at 2 threads (sums in another
