@@ -231,8 +231,9 @@ void Simulation::Impl::rebuild() {
 // Row blocks of the threads and the index range [acc_lo, acc_hi) each thread's
 // accumulator can receive (its rows and their partners j > i); the integration adds only
 // those ranges (the rest is +0, adding it changes nothing). The SIMD path balances the
-// blocks by a cost estimate per row (3 + list entries), a function of the neighbour list
-// only (so a run continued from a checkpoint splits as the uninterrupted one), and the
+// blocks by a cost estimate per row (3 + list entries; a frozen row: its entries), a
+// function of the neighbour list and the frozen set only (so a run continued from a
+// checkpoint splits as the uninterrupted one), and the
 // results depend only on the state and the thread count. The scalar path keeps omp for
 // schedule(static) with full ranges.
 void Simulation::Impl::makePartition(int T) {
@@ -248,7 +249,11 @@ void Simulation::Impl::makePartition(int T) {
     return;
   }
   std::vector<int64_t> cum(N + 1, 0);
-  for (int i = 0; i < N; ++i) cum[i + 1] = cum[i] + 3 + (nb_start[i + 1] - nb_start[i]);
+  // a frozen sphere (active region) is neither integrated nor in wall contact: its row costs
+  // only its list entries (its pairs with active spheres)
+  const bool any_frozen = frozen_count > 0;
+  for (int i = 0; i < N; ++i)
+    cum[i + 1] = cum[i] + (any_frozen && frozen[i] ? 0 : 3) + (nb_start[i + 1] - nb_start[i]);
   for (int t = 1; t < T; ++t) {
     const int64_t target = cum[N] * t / T;
     part[t] = static_cast<int>(std::lower_bound(cum.begin(), cum.end(), target) - cum.begin());
