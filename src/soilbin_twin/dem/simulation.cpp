@@ -421,7 +421,7 @@ double Simulation::bytesPerSphere() const {
   for (const auto& c : I.chunks) s += static_cast<double>(c.bytes());
   for (const auto& c : I.row_sums) s += b(c);
   for (const auto& e : I.effect_batches) s += static_cast<double>(e.bytes());
-  s += b(I.entry_effect_force) + b(I.entry_effect_point) + b(I.partner_start) + b(I.partner_entries);
+  s += b(I.entry_effect) + b(I.fold_start) + b(I.fold_entries);
   return s / I.n();
 }
 

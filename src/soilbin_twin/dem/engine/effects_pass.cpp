@@ -4,8 +4,8 @@
 // the pair kernel or the scalar pair loop, geometry contacts after the chunk's geometry
 // pass), in buffers sized once. A geometry contact's effect force goes into the sphere's
 // geometry force and the mesh's contact record at once; a pair's waits by list entry and
-// the integration folds it into both spheres' sums in list order (foldPairEffects()), the
-// order of the serial pass this replaced, so the results did not change.
+// the integration folds it into both spheres' sums in list order (integrateRangeT() in
+// pair_pass.cpp), the order of the serial pass this replaced, so the results did not change.
 #include "soilbin_twin/dem/engine/engine_state.h"
 
 namespace soilbin_twin::dem {
@@ -45,86 +45,90 @@ void Simulation::Impl::useEffects() {
 
 namespace {
 
-// Every effect acting on this kind of contact adds its force to eb.force[0, n).
-void runEffects(const std::vector<std::unique_ptr<ContactEffect>>& effects, EffectContacts skip, size_t n,
-                EffectBatch& eb) {
-  std::fill(eb.force.begin(), eb.force.begin() + n, Eigen::Vector3d::Zero());
-  const ContactBatch b = eb.view(n);
+// Every effect acting on this kind of contact (all but `skip`) adds its force to force[0, b.size).
+void runEffects(const std::vector<std::unique_ptr<ContactEffect>>& effects, EffectContacts skip, const ContactBatch& b,
+                Eigen::Vector3d* force) {
+  std::fill(force, force + b.size, Eigen::Vector3d::Zero());
   for (const auto& e : effects)
-    if (e->contacts() != skip) e->accumulate(b, eb.force.data());
+    if (e->contacts() != skip) e->accumulate(b, force);
 }
 
 }  // namespace
 
+// At a rebuild (or any invalidateCaches()): the partner index, and every entry's effect
+// force set to +0. From then on an entry holds a nonzero force only while it touches: the
+// pair passes write it for every touching pair and set it back to +0 when the pair comes
+// apart (pair_pass.cpp), so the integration folds every entry of a sphere without
+// testing touched[k]. That adds +-0 where the old fold skipped: the same bits, because the
+// sums it adds to are never -0 (they start at +0, and x + y or x - y is -0 in round to
+// nearest only when x is -0).
 void Simulation::Impl::effectsIndex() {
   const int N = n();
   const size_t M = nb_j.size();
-  if (entry_effect_force.size() != M) {  // (at a rebuild only)
-    entry_effect_force.resize(M);
-    entry_effect_point.resize(M);
+  if (static_cast<int>(fold_start.size()) == N + 1) return;
+  entry_effect.assign(M, EntryEffect{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()});
+  // sphere s's entries in ascending k: those where s is the partner j (rows before s,
+  // stored as ~k: minus the force) then its own row (k)
+  fold_start.assign(N + 1, 0);
+  for (size_t k = 0; k < M; ++k) {
+    ++fold_start[nb_i[k] + 1];
+    ++fold_start[nb_j[k] + 1];
   }
-  if (static_cast<int>(partner_start.size()) == N + 1) return;
-  partner_start.assign(N + 1, 0);
-  for (size_t k = 0; k < M; ++k) ++partner_start[nb_j[k] + 1];
-  for (int s = 0; s < N; ++s) partner_start[s + 1] += partner_start[s];
-  partner_entries.resize(M);
-  std::vector<int32_t> fill(partner_start.begin(), partner_start.end() - 1);
-  for (size_t k = 0; k < M; ++k) partner_entries[fill[nb_j[k]]++] = static_cast<int32_t>(k);  // ascending k
+  for (int s = 0; s < N; ++s) fold_start[s + 1] += fold_start[s];
+  fold_entries.resize(2 * M);
+  std::vector<int32_t> fill(fold_start.begin(), fold_start.end() - 1);
+  for (size_t k = 0; k < M; ++k) {
+    const int32_t e = static_cast<int32_t>(k);
+    fold_entries[fill[nb_i[k]]++] = e;
+    fold_entries[fill[nb_j[k]]++] = ~e;
+  }
 }
 
+// The kernel chunk's touching pairs: particle, overlap and r* are read where the chunk
+// holds them; the contact point goes to its list entry at once.
 void Simulation::Impl::pairChunkEffects(const PairChunk& ch, int n, size_t S, EffectBatch& eb) {
   if (n == 0) return;
   eb.ensure(n);
   const double* in = ch.in.data();
   const double* out = ch.out.data();
   const double* co = ch.contact.data();
+  const int32_t* Ci = ch.ci.data();
+  const int32_t* Cj = ch.cj.data();
+  const int32_t* Ck = ch.ck.data();
+  const int32_t* Mat = mat.data();
+  const Eigen::Vector3d* X = x.data();
+  EntryEffect* EE = entry_effect.data();
   for (int c = 0; c < n; ++c) {
-    const int i = ch.ci[c], j = ch.cj[c];
+    const int i = Ci[c];
     const Eigen::Vector3d nrm(co[detail::kNx * S + c], co[detail::kNy * S + c], co[detail::kNz * S + c]);
     const double delta = out[detail::kDelta * S + c];
     const Eigen::Vector3d ai = -(in[detail::kRi * S + c] - 0.5 * delta) * nrm;  // as the kernel's lever arm
-    eb.particle[c] = i;
-    eb.entry[c] = ch.ck[c];
-    eb.material_i[c] = mat[i];
-    eb.material_j[c] = mat[j];
+    const Eigen::Vector3d point = X[i] + ai;
+    eb.material_i[c] = Mat[i];
+    eb.material_j[c] = Mat[Cj[c]];
     eb.geometry[c] = 0;
     eb.normal[c] = nrm;
-    eb.overlap[c] = delta;
-    eb.r_star[c] = in[detail::kRstar * S + c];
-    eb.point[c] = x[i] + ai;
+    eb.point[c] = point;
+    EE[Ck[c]].point = point;
     eb.v_rel[c] = Eigen::Vector3d(co[detail::kVrx * S + c], co[detail::kVry * S + c], co[detail::kVrz * S + c]);
   }
-  pairBatchEffects(n, eb);
+  ContactBatch b = eb.view(n);
+  b.particle = Ci;
+  b.overlap = out + detail::kDelta * S;
+  b.r_star = in + detail::kRstar * S;
+  runEffects(effects, EffectContacts::kGeometry, b, eb.force.data());
+  for (int c = 0; c < n; ++c) EE[Ck[c]].force = eb.force[c];
 }
 
 // The pairs' effect forces wait by list entry until the integration folds them into each
-// sphere's sums (foldPairEffects()): then every sphere receives them in list order after
+// sphere's sums (integrateRangeT()): then every sphere receives them in list order after
 // all of thread 0's base forces, whichever thread evaluated them, so the results depend on
 // the thread count only as the base forces' do.
 void Simulation::Impl::pairBatchEffects(size_t n, EffectBatch& eb) {
   if (n == 0) return;
-  runEffects(effects, EffectContacts::kGeometry, n, eb);
+  runEffects(effects, EffectContacts::kGeometry, eb.view(n), eb.force.data());
   for (size_t c = 0; c < n; ++c) {
-    entry_effect_force[eb.entry[c]] = eb.force[c];
-    entry_effect_point[eb.entry[c]] = eb.point[c];
-  }
-}
-
-// In list order: first the entries where s is the partner j (rows before s), then s's own
-// row; the torque about s's centre from the contact point.
-void Simulation::Impl::foldPairEffects(int s, const Eigen::Vector3d& xs, Acc& q) const {
-  for (int p = partner_start[s]; p < partner_start[s + 1]; ++p) {
-    const int k = partner_entries[p];
-    if (!touched[k]) continue;
-    const Eigen::Vector3d& add = entry_effect_force[k];
-    q.f -= add;
-    q.t -= (entry_effect_point[k] - xs).cross(add);
-  }
-  for (int k = nb_start[s]; k < nb_start[s + 1]; ++k) {
-    if (!touched[k]) continue;
-    const Eigen::Vector3d& add = entry_effect_force[k];
-    q.f += add;
-    q.t += (entry_effect_point[k] - xs).cross(add);
+    entry_effect[eb.entry[c]] = EntryEffect{eb.force[c], eb.point[c]};
   }
 }
 
@@ -145,7 +149,7 @@ void Simulation::Impl::geometryEffects(std::vector<GeoRecord>& rec, size_t from,
     eb.point[c] = g.point;
     eb.v_rel[c] = g.v_rel;
   }
-  runEffects(effects, EffectContacts::kParticlePairs, n, eb);
+  runEffects(effects, EffectContacts::kParticlePairs, eb.view(n), eb.force.data());
   for (size_t c = 0; c < n; ++c) {
     GeoRecord& g = rec[from + c];
     const Eigen::Vector3d& add = eb.force[c];

@@ -78,6 +78,12 @@ struct EffectBatch {
   size_t bytes() const;
 };
 
+/// The contact effects' force on particle i of a touching pair and its contact point, by
+/// list entry (one record: the integration reads both).
+struct EntryEffect {
+  Eigen::Vector3d force, point;
+};
+
 /// Sums of one neighbour-list row over its own touching entries (pair kernel path).
 struct ChunkRowSum {
   Eigen::Vector3d f = Eigen::Vector3d::Zero(), t = Eigen::Vector3d::Zero();
@@ -155,7 +161,7 @@ struct IntegrationInputs {
   Eigen::Vector3d grav;
   int na, n;
   bool one_full;      // one accumulator covering every sphere (1 thread): no per-sphere range loop
-  bool pair_effects;  // fold the pairs' effect forces into thread 0's sums (foldPairEffects())
+  bool pair_effects;  // fold the pairs' effect forces into thread 0's sums (integrateRangeT())
   const uint8_t* frozen;  // per sphere, 1: frozen by the active region, not integrated; nullptr: none frozen
 };
 
@@ -193,6 +199,7 @@ struct Simulation::Impl {
   using GeoRecord = engine::GeoRecord;
   using GeoScratch = engine::GeoScratch;
   using IntegrationInputs = engine::IntegrationInputs;
+  using EntryEffect = engine::EntryEffect;
   using OnTheFlyIntegration = engine::OnTheFlyIntegration;
 
   struct Clump {
@@ -289,7 +296,8 @@ struct Simulation::Impl {
   std::vector<std::vector<engine::ChunkRowSum>> row_sums;  // a chunk's row sums
   std::vector<engine::EffectBatch> effect_batches;         // contact effects
   // the effects' force on i and the contact point of each touching pair, by list entry
-  std::vector<Eigen::Vector3d> entry_effect_force, entry_effect_point;
+  // (+0 force where the entry does not touch: effectsIndex())
+  std::vector<engine::EntryEffect> entry_effect;
   // list entries (~500 contacts) per kernel call: the chunk buffers stay in L2
   // (bench/dem/README.md has the measurements)
   static constexpr int kChunkTarget = 1024;
@@ -316,9 +324,9 @@ struct Simulation::Impl {
   // (they move less than skin / 2), keep geo_force = geo_torque = geo_rolling = 0 and skip
   // geometryOf(). Empty (or stale size): every sphere is checked.
   std::vector<uint8_t> geo_near;
-  // with pair effects: the list entries of which each sphere is the partner j, in list
-  // order (partner_entries[partner_start[j] ...]); empty: rebuild (effectsIndex())
-  std::vector<int32_t> partner_start, partner_entries;
+  // with pair effects: each sphere's list entries in list order, k where it is i and ~k
+  // where it is the partner j (fold_entries[fold_start[s] ...]); empty: rebuild (effectsIndex())
+  std::vector<int32_t> fold_start, fold_entries;
   // The one invalidation of the caches above: after a rebuild, a permutation, a checkpoint
   // load, new planes or new pair constants.
   void invalidateCaches() {
@@ -326,7 +334,7 @@ struct Simulation::Impl {
     e_rstar.clear();
     part_rebuild = -1;
     geo_near.clear();
-    partner_start.clear();
+    fold_start.clear();
   }
 
   int n() const { return static_cast<int>(x.size()); }
@@ -398,8 +406,6 @@ struct Simulation::Impl {
   void pairChunkEffects(const engine::PairChunk& ch, int n, size_t stride, engine::EffectBatch& eb);
   // the same for the scalar pair loop's contacts collected in eb (n of them)
   void pairBatchEffects(size_t n, engine::EffectBatch& eb);
-  // sphere s's (at xs) pair effect forces and torques added to its sums q, in list order
-  void foldPairEffects(int s, const Eigen::Vector3d& xs, Acc& q) const;
   // the effects' forces on the geometry contacts rec[from, end)
   void geometryEffects(std::vector<GeoRecord>& rec, size_t from, engine::EffectBatch& eb);
 };

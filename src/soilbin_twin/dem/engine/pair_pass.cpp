@@ -111,6 +111,7 @@ bool Simulation::Impl::pairPhase(int64_t& touching, int64_t& geo_count, double* 
           if (touched[k]) {
             std::fill(h, h + history_size, 0.0);
             touched[k] = 0;
+            if (pair_effects) entry_effect[k].force.setZero();  // (effectsIndex())
           }
           continue;
         }
@@ -253,6 +254,7 @@ void Simulation::Impl::pairBlockSimdT(int b, int e, int tid, Acc* A, Flag& fl, s
       if (apart & (Tch[k] != 0)) {
         std::fill(H + static_cast<size_t>(k) * 4, H + static_cast<size_t>(k + 1) * 4, 0.0);
         Tch[k] = 0;
+        if (pair_effects) entry_effect[k].force.setZero();  // (effectsIndex())
       }
       double* col = in + n;
       col[detail::kDx * S] = d.x(); col[detail::kDy * S] = d.y(); col[detail::kDz * S] = d.z(); col[detail::kD2 * S] = d2;
@@ -400,7 +402,7 @@ engine::IntegrationInputs Simulation::Impl::integrationInputs() const {  // afte
 // Integration of the spheres [i0, i1) (free spheres; clump elements only store their
 // force, torque and rolling torque for integrateClumps(); frozen spheres are skipped). Reads every thread's
 // accumulator through acc_ptr, with pair effects thread 0's sums plus the effect forces
-// (foldPairEffects()); flags go to fl, the largest squared displacement since the last
+// by list entry; flags go to fl, the largest squared displacement since the last
 // rebuild to md2.
 void Simulation::Impl::integrateRange(int i0, int i1, const IntegrationInputs& in, Flag& fl, double& md2) {
   if (in.frozen) {  // an active region freezes some spheres (a copy of the loop without the test otherwise)
@@ -434,6 +436,10 @@ void Simulation::Impl::integrateRangeT(int i0, int i1, const IntegrationInputs& 
   const double* __restrict II = inv_i.data();
   const int32_t* __restrict Body = body.data();
   const uint8_t* __restrict Frozen = in.frozen;
+  // the pairs' effect forces by list entry and the partner index (kPairEffects)
+  const int32_t* __restrict FS = fold_start.data();
+  const int32_t* __restrict FL = fold_entries.data();
+  const EntryEffect* __restrict EE = entry_effect.data();
   for (int i = i0; i < i1; ++i) {
     // frozen (active region): held where it is at rest; the forces of its active
     // neighbours on it are dropped, it is a fixed obstacle to them
@@ -442,11 +448,33 @@ void Simulation::Impl::integrateRangeT(int i0, int i1, const IntegrationInputs& 
     Eigen::Vector3d F = FG[i], T = TG[i];
     double Mr = MRG[i];
     if constexpr (kPairEffects) {
-      Acc q0 = one_full || (i >= lo_a[0] && i < hi_a[0]) ? acc_p[0][i] : Acc{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0.0};
-      foldPairEffects(i, X[i], q0);
-      F += q0.f;
-      T += q0.t;
-      Mr += q0.mr;
+      // thread 0's sums, then the pairs' effect forces in list order: the entries where i
+      // is the partner j (rows before i, minus the force), then i's own row; the torque
+      // about i's centre from the contact point. Every entry is added: one not touching
+      // holds +0 (effectsIndex()), which leaves these sums as they are.
+      // (scalars: Eigen temporaries here go through the stack and stall the loop; the
+      // same operations as q.f += add, q.t += (point - xs).cross(add), add = +-force)
+      double fx = 0.0, fy = 0.0, fz = 0.0, tx = 0.0, ty = 0.0, tz = 0.0, qmr = 0.0;
+      if (one_full || (i >= lo_a[0] && i < hi_a[0])) {
+        const Acc& q0 = acc_p[0][i];
+        fx = q0.f.x(); fy = q0.f.y(); fz = q0.f.z();
+        tx = q0.t.x(); ty = q0.t.y(); tz = q0.t.z();
+        qmr = q0.mr;
+      }
+      const double xs = X[i].x(), ys = X[i].y(), zs = X[i].z();
+      for (int p = FS[i]; p < FS[i + 1]; ++p) {  // one loop: ~k is an entry where i is the partner
+        const int32_t q = FL[p];
+        const EntryEffect& e = EE[q >= 0 ? q : ~q];
+        const double sg = q >= 0 ? 1.0 : -1.0;  // q - a is q + (-a): the same bits
+        const double ax = sg * e.force.x(), ay = sg * e.force.y(), az = sg * e.force.z();
+        const double px = e.point.x() - xs, py = e.point.y() - ys, pz = e.point.z() - zs;
+        fx += ax; fy += ay; fz += az;
+        tx += py * az - pz * ay; ty += pz * ax - px * az; tz += px * ay - py * ax;
+      }
+      const Eigen::Vector3d qf(fx, fy, fz), qt(tx, ty, tz);
+      F += qf;
+      T += qt;
+      Mr += qmr;
       for (int a = 1; a < na; ++a) {
         if (i < lo_a[a] || i >= hi_a[a]) continue;  // +0 there
         const Acc& q = acc_p[a][i];
