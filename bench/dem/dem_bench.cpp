@@ -187,6 +187,11 @@ int main(int argc, char** argv) {
                 static_cast<double>(sim->stats().list_entries) / sim->sphereCount(), cpu,
                 static_cast<double>(sim->sphereCount()) * steps / cpu,
                 static_cast<unsigned long long>(sim->stateHash()), effect_names.c_str(), active_sum / std::max(1L, steps));
+    const Simulation::MemoryAccount mem = sim->memoryAccount();
+    std::printf("MEMORY bytes_per_particle=%.0f sphere_arrays=%.0f thread_accumulators=%.0f pair_history=%.0f "
+                "geometry_history=%.0f neighbour_list=%.0f other=%.0f\n",
+                mem.total(), mem.sphere_arrays, mem.thread_accumulators, mem.pair_history, mem.geometry_history,
+                mem.neighbour_list, mem.other);
     if (mesh >= 0) {
       if (nwin > 0)
         std::printf("TOOLFORCE engine=soilbin window_s=0.09-0.18 mean_fx_n=%.1f mean_fz_n=%.1f mean_abs_f_n=%.1f samples=%d\n",

@@ -409,20 +409,29 @@ double Simulation::coordinationNumber() const {
   return 2.0 * static_cast<double>(c) / I.n();
 }
 
-double Simulation::bytesPerSphere() const {
+double Simulation::bytesPerSphere() const { return memoryAccount().total(); }
+
+Simulation::MemoryAccount Simulation::memoryAccount() const {
   const auto& I = *impl_;
-  if (I.n() == 0) return 0.0;
+  MemoryAccount a;
+  if (I.n() == 0) return a;
   auto b = [](const auto& v) { return static_cast<double>(v.capacity() * sizeof(v[0])); };
-  double s = b(I.x) + b(I.v) + b(I.w) + b(I.x_build) + b(I.geo_force) + b(I.geo_torque) + b(I.f) + b(I.t) + b(I.r) + b(I.m) +
-             b(I.inv_m) + b(I.inv_i) + b(I.geo_rolling) + b(I.mr) + b(I.id) + b(I.mat) + b(I.body) + b(I.idx_of_id) +
-             b(I.fresh) + b(I.gkey) + b(I.ghist) + b(I.nb_i) + b(I.nb_j) + b(I.nb_start) +
-             b(I.hist) + b(I.touched) + b(I.geo_start) + b(I.geo_tri) + b(I.geo_near) + b(I.e_rstar) + b(I.e_ct) + b(I.e_pair);
-  for (const auto& a : I.acc) s += b(a);
-  for (const auto& c : I.chunks) s += static_cast<double>(c.bytes());
-  for (const auto& c : I.row_sums) s += b(c);
-  for (const auto& e : I.effect_batches) s += static_cast<double>(e.bytes());
-  s += b(I.entry_effect) + b(I.fold_start) + b(I.fold_entries);
-  return s / I.n();
+  a.sphere_arrays = b(I.x) + b(I.v) + b(I.w) + b(I.x_build) + b(I.geo_force) + b(I.geo_torque) + b(I.f) + b(I.t) + b(I.r) +
+                    b(I.m) + b(I.inv_m) + b(I.inv_i) + b(I.geo_rolling) + b(I.mr) + b(I.id) + b(I.mat) + b(I.body) +
+                    b(I.idx_of_id) + b(I.fresh) + b(I.geo_near);
+  for (const auto& q : I.acc) a.thread_accumulators += b(q);
+  a.pair_history = b(I.hist) + b(I.touched);
+  a.geometry_history = b(I.gkey) + b(I.ghist);
+  a.neighbour_list = b(I.nb_i) + b(I.nb_j) + b(I.nb_start) + b(I.e_rstar) + b(I.e_ct) + b(I.e_pair) + b(I.geo_start) +
+                     b(I.geo_tri);
+  for (const auto& c : I.chunks) a.other += static_cast<double>(c.bytes());
+  for (const auto& c : I.row_sums) a.other += b(c);
+  for (const auto& e : I.effect_batches) a.other += static_cast<double>(e.bytes());
+  a.other += b(I.entry_effect) + b(I.fold_start) + b(I.fold_entries);
+  const double n = I.n();
+  for (double* p : {&a.sphere_arrays, &a.thread_accumulators, &a.pair_history, &a.geometry_history, &a.neighbour_list, &a.other})
+    *p /= n;
+  return a;
 }
 
 uint64_t Simulation::stateHash() const {

@@ -229,6 +229,19 @@ class Simulation {
   const SimulationConfig& config() const;
   /// Memory held per sphere [bytes], all per-sphere and per-contact arrays included.
   double bytesPerSphere() const;
+  /// bytesPerSphere() by kind [bytes per sphere]; the parts sum to it.
+  struct MemoryAccount {
+    double sphere_arrays = 0.0;       ///< state, forces, constants, ids of each sphere
+    double thread_accumulators = 0.0;  ///< one force/torque accumulator per sphere and thread
+    double pair_history = 0.0;        ///< tangential history and touched flag of each list entry
+    double geometry_history = 0.0;    ///< wall and mesh contact slots (keys and history) of each sphere
+    double neighbour_list = 0.0;      ///< list entries, row starts, per-entry constants, mesh candidates
+    double other = 0.0;               ///< kernel chunks, effect buffers and index
+    double total() const {
+      return sphere_arrays + thread_accumulators + pair_history + geometry_history + neighbour_list + other;
+    }
+  };
+  MemoryAccount memoryAccount() const;
   /// FNV-1a hash of positions, velocities, spins and clump states in id order, and time.
   uint64_t stateHash() const;
 
