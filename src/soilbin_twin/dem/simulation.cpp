@@ -427,7 +427,7 @@ Simulation::MemoryAccount Simulation::memoryAccount() const {
   for (const auto& c : I.chunks) a.other += static_cast<double>(c.bytes());
   for (const auto& c : I.row_sums) a.other += b(c);
   for (const auto& e : I.effect_batches) a.other += static_cast<double>(e.bytes());
-  a.other += b(I.entry_effect) + b(I.fold_start) + b(I.fold_entries);
+  a.other += b(I.own_effect) + b(I.partner_effect) + b(I.partner_start) + b(I.partner_pos);
   const double n = I.n();
   for (double* p : {&a.sphere_arrays, &a.thread_accumulators, &a.pair_history, &a.geometry_history, &a.neighbour_list, &a.other})
     *p /= n;

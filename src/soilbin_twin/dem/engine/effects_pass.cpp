@@ -56,36 +56,36 @@ void runEffects(const std::vector<std::unique_ptr<ContactEffect>>& effects, Effe
 }  // namespace
 
 // At a rebuild (or any invalidateCaches()): the partner index, and every entry's effect
-// force set to +0. From then on an entry holds a nonzero force only while it touches: the
-// pair passes write it for every touching pair and set it back to +0 when the pair comes
-// apart (pair_pass.cpp), so the integration folds every entry of a sphere without
-// testing touched[k]. That adds +-0 where the old fold skipped: the same bits, because the
-// sums it adds to are never -0 (they start at +0, and x + y or x - y is -0 in round to
-// nearest only when x is -0).
+// records set to +0. From then on an entry's records are nonzero only while it touches:
+// the pair passes write them for every touching pair (storePairEffect()) and set them back
+// to +0 when the pair comes apart (clearPairEffect(), pair_pass.cpp), so the integration
+// adds every record of a sphere without testing touched[k]. That adds +-0 where the old
+// fold skipped: the same bits, because the sums it adds to are never -0 (they start at +0,
+// and x + y or x - y is -0 in round to nearest only when x is -0).
 void Simulation::Impl::effectsIndex() {
   const int N = n();
   const size_t M = nb_j.size();
-  if (static_cast<int>(fold_start.size()) == N + 1) return;
-  entry_effect.assign(M, EntryEffect{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()});
-  // sphere s's entries in ascending k: those where s is the partner j (rows before s,
-  // stored as ~k: minus the force) then its own row (k)
-  fold_start.assign(N + 1, 0);
-  for (size_t k = 0; k < M; ++k) {
-    ++fold_start[nb_i[k] + 1];
-    ++fold_start[nb_j[k] + 1];
-  }
-  for (int s = 0; s < N; ++s) fold_start[s + 1] += fold_start[s];
-  fold_entries.resize(2 * M);
-  std::vector<int32_t> fill(fold_start.begin(), fold_start.end() - 1);
-  for (size_t k = 0; k < M; ++k) {
-    const int32_t e = static_cast<int32_t>(k);
-    fold_entries[fill[nb_i[k]]++] = e;
-    fold_entries[fill[nb_j[k]]++] = ~e;
-  }
+  if (static_cast<int>(partner_start.size()) == N + 1) return;
+  const EntryEffect zero{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  own_effect.assign(M, zero);
+  partner_effect.assign(M, zero);
+  partner_start.assign(N + 1, 0);
+  for (size_t k = 0; k < M; ++k) ++partner_start[nb_j[k] + 1];
+  for (int s = 0; s < N; ++s) partner_start[s + 1] += partner_start[s];
+  partner_pos.resize(M);
+  std::vector<int32_t> fill(partner_start.begin(), partner_start.end() - 1);
+  for (size_t k = 0; k < M; ++k) partner_pos[k] = fill[nb_j[k]]++;  // ascending k for each partner
+}
+
+// The torques are those the integration's fold computed from the contact point before:
+// x_i and x_j do not change between the pair pass and their integration.
+void Simulation::Impl::storePairEffect(int k, int i, int j, const Eigen::Vector3d& point, const Eigen::Vector3d& force) {
+  own_effect[k] = EntryEffect{force, (point - x[i]).cross(force)};
+  partner_effect[partner_pos[k]] = EntryEffect{force, (point - x[j]).cross(force)};
 }
 
 // The kernel chunk's touching pairs: particle, overlap and r* are read where the chunk
-// holds them; the contact point goes to its list entry at once.
+// holds them.
 void Simulation::Impl::pairChunkEffects(const PairChunk& ch, int n, size_t S, EffectBatch& eb) {
   if (n == 0) return;
   eb.ensure(n);
@@ -97,7 +97,6 @@ void Simulation::Impl::pairChunkEffects(const PairChunk& ch, int n, size_t S, Ef
   const int32_t* Ck = ch.ck.data();
   const int32_t* Mat = mat.data();
   const Eigen::Vector3d* X = x.data();
-  EntryEffect* EE = entry_effect.data();
   for (int c = 0; c < n; ++c) {
     const int i = Ci[c];
     const Eigen::Vector3d nrm(co[detail::kNx * S + c], co[detail::kNy * S + c], co[detail::kNz * S + c]);
@@ -109,7 +108,6 @@ void Simulation::Impl::pairChunkEffects(const PairChunk& ch, int n, size_t S, Ef
     eb.geometry[c] = 0;
     eb.normal[c] = nrm;
     eb.point[c] = point;
-    EE[Ck[c]].point = point;
     eb.v_rel[c] = Eigen::Vector3d(co[detail::kVrx * S + c], co[detail::kVry * S + c], co[detail::kVrz * S + c]);
   }
   ContactBatch b = eb.view(n);
@@ -117,7 +115,7 @@ void Simulation::Impl::pairChunkEffects(const PairChunk& ch, int n, size_t S, Ef
   b.overlap = out + detail::kDelta * S;
   b.r_star = in + detail::kRstar * S;
   runEffects(effects, EffectContacts::kGeometry, b, eb.force.data());
-  for (int c = 0; c < n; ++c) EE[Ck[c]].force = eb.force[c];
+  for (int c = 0; c < n; ++c) storePairEffect(Ck[c], Ci[c], Cj[c], eb.point[c], eb.force[c]);
 }
 
 // The pairs' effect forces wait by list entry until the integration folds them into each
@@ -128,7 +126,8 @@ void Simulation::Impl::pairBatchEffects(size_t n, EffectBatch& eb) {
   if (n == 0) return;
   runEffects(effects, EffectContacts::kGeometry, eb.view(n), eb.force.data());
   for (size_t c = 0; c < n; ++c) {
-    entry_effect[eb.entry[c]] = EntryEffect{eb.force[c], eb.point[c]};
+    const int k = eb.entry[c];
+    storePairEffect(k, nb_i[k], nb_j[k], eb.point[c], eb.force[c]);
   }
 }
 

@@ -78,10 +78,11 @@ struct EffectBatch {
   size_t bytes() const;
 };
 
-/// The contact effects' force on particle i of a touching pair and its contact point, by
-/// list entry (one record: the integration reads both).
+/// The contact effects' force on particle i of a touching pair and its torque about one
+/// sphere's centre from the contact point, (point - x_s) x force, as the integration adds
+/// them (effectsIndex()).
 struct EntryEffect {
-  Eigen::Vector3d force, point;
+  Eigen::Vector3d force, torque;
 };
 
 /// Sums of one neighbour-list row over its own touching entries (pair kernel path).
@@ -295,9 +296,10 @@ struct Simulation::Impl {
   std::vector<engine::PairChunk> chunks;                   // SIMD pair path
   std::vector<std::vector<engine::ChunkRowSum>> row_sums;  // a chunk's row sums
   std::vector<engine::EffectBatch> effect_batches;         // contact effects
-  // the effects' force on i and the contact point of each touching pair, by list entry
-  // (+0 force where the entry does not touch: effectsIndex())
-  std::vector<engine::EntryEffect> entry_effect;
+  // the effects' force on i of each touching pair with its torque about i, by list entry,
+  // and with its torque about j, by the entry's place among j's partner entries
+  // (partner_pos); +0 where the entry does not touch (effectsIndex())
+  std::vector<engine::EntryEffect> own_effect, partner_effect;
   // list entries (~500 contacts) per kernel call: the chunk buffers stay in L2
   // (bench/dem/README.md has the measurements)
   static constexpr int kChunkTarget = 1024;
@@ -324,9 +326,10 @@ struct Simulation::Impl {
   // (they move less than skin / 2), keep geo_force = geo_torque = geo_rolling = 0 and skip
   // geometryOf(). Empty (or stale size): every sphere is checked.
   std::vector<uint8_t> geo_near;
-  // with pair effects: each sphere's list entries in list order, k where it is i and ~k
-  // where it is the partner j (fold_entries[fold_start[s] ...]); empty: rebuild (effectsIndex())
-  std::vector<int32_t> fold_start, fold_entries;
+  // with pair effects: the entries where sphere s is the partner j, in list order, take the
+  // places partner_start[s] ... of partner_effect; partner_pos[k] is entry k's place; empty:
+  // rebuild (effectsIndex())
+  std::vector<int32_t> partner_start, partner_pos;
   // The one invalidation of the caches above: after a rebuild, a permutation, a checkpoint
   // load, new planes or new pair constants.
   void invalidateCaches() {
@@ -334,7 +337,7 @@ struct Simulation::Impl {
     e_rstar.clear();
     part_rebuild = -1;
     geo_near.clear();
-    fold_start.clear();
+    partner_start.clear();
   }
 
   int n() const { return static_cast<int>(x.size()); }
@@ -406,6 +409,12 @@ struct Simulation::Impl {
   void pairChunkEffects(const engine::PairChunk& ch, int n, size_t stride, engine::EffectBatch& eb);
   // the same for the scalar pair loop's contacts collected in eb (n of them)
   void pairBatchEffects(size_t n, engine::EffectBatch& eb);
+  // entry k (spheres i, j) touches with effect force `force` at `point`: both records
+  void storePairEffect(int k, int i, int j, const Eigen::Vector3d& point, const Eigen::Vector3d& force);
+  // entry k came apart: both records back to +0
+  void clearPairEffect(int k) {
+    own_effect[k] = partner_effect[partner_pos[k]] = engine::EntryEffect{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  }
   // the effects' forces on the geometry contacts rec[from, end)
   void geometryEffects(std::vector<GeoRecord>& rec, size_t from, engine::EffectBatch& eb);
 };

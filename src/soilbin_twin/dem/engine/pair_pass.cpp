@@ -111,7 +111,7 @@ bool Simulation::Impl::pairPhase(int64_t& touching, int64_t& geo_count, double* 
           if (touched[k]) {
             std::fill(h, h + history_size, 0.0);
             touched[k] = 0;
-            if (pair_effects) entry_effect[k].force.setZero();  // (effectsIndex())
+            if (pair_effects) clearPairEffect(k);  // (effectsIndex())
           }
           continue;
         }
@@ -254,7 +254,7 @@ void Simulation::Impl::pairBlockSimdT(int b, int e, int tid, Acc* A, Flag& fl, s
       if (apart & (Tch[k] != 0)) {
         std::fill(H + static_cast<size_t>(k) * 4, H + static_cast<size_t>(k + 1) * 4, 0.0);
         Tch[k] = 0;
-        if (pair_effects) entry_effect[k].force.setZero();  // (effectsIndex())
+        if (pair_effects) clearPairEffect(k);  // (effectsIndex())
       }
       double* col = in + n;
       col[detail::kDx * S] = d.x(); col[detail::kDy * S] = d.y(); col[detail::kDz * S] = d.z(); col[detail::kD2 * S] = d2;
@@ -437,9 +437,10 @@ void Simulation::Impl::integrateRangeT(int i0, int i1, const IntegrationInputs& 
   const int32_t* __restrict Body = body.data();
   const uint8_t* __restrict Frozen = in.frozen;
   // the pairs' effect forces by list entry and the partner index (kPairEffects)
-  const int32_t* __restrict FS = fold_start.data();
-  const int32_t* __restrict FL = fold_entries.data();
-  const EntryEffect* __restrict EE = entry_effect.data();
+  const int32_t* __restrict PS = partner_start.data();
+  const int32_t* __restrict NbS = nb_start.data();
+  const EntryEffect* __restrict OEff = own_effect.data();
+  const EntryEffect* __restrict PEff = partner_effect.data();
   for (int i = i0; i < i1; ++i) {
     // frozen (active region): held where it is at rest; the forces of its active
     // neighbours on it are dropped, it is a fixed obstacle to them
@@ -448,12 +449,10 @@ void Simulation::Impl::integrateRangeT(int i0, int i1, const IntegrationInputs& 
     Eigen::Vector3d F = FG[i], T = TG[i];
     double Mr = MRG[i];
     if constexpr (kPairEffects) {
-      // thread 0's sums, then the pairs' effect forces in list order: the entries where i
-      // is the partner j (rows before i, minus the force), then i's own row; the torque
-      // about i's centre from the contact point. Every entry is added: one not touching
-      // holds +0 (effectsIndex()), which leaves these sums as they are.
-      // (scalars: Eigen temporaries here go through the stack and stall the loop; the
-      // same operations as q.f += add, q.t += (point - xs).cross(add), add = +-force)
+      // thread 0's sums, then the pairs' effect forces and torques in list order: the
+      // entries where i is the partner j (rows before i: minus), then i's own row. Every
+      // record is added: one not touching holds +0 (effectsIndex()), which leaves these
+      // sums as they are. (Scalars: Eigen temporaries here go through the stack and stall.)
       double fx = 0.0, fy = 0.0, fz = 0.0, tx = 0.0, ty = 0.0, tz = 0.0, qmr = 0.0;
       if (one_full || (i >= lo_a[0] && i < hi_a[0])) {
         const Acc& q0 = acc_p[0][i];
@@ -461,15 +460,15 @@ void Simulation::Impl::integrateRangeT(int i0, int i1, const IntegrationInputs& 
         tx = q0.t.x(); ty = q0.t.y(); tz = q0.t.z();
         qmr = q0.mr;
       }
-      const double xs = X[i].x(), ys = X[i].y(), zs = X[i].z();
-      for (int p = FS[i]; p < FS[i + 1]; ++p) {  // one loop: ~k is an entry where i is the partner
-        const int32_t q = FL[p];
-        const EntryEffect& e = EE[q >= 0 ? q : ~q];
-        const double sg = q >= 0 ? 1.0 : -1.0;  // q - a is q + (-a): the same bits
-        const double ax = sg * e.force.x(), ay = sg * e.force.y(), az = sg * e.force.z();
-        const double px = e.point.x() - xs, py = e.point.y() - ys, pz = e.point.z() - zs;
-        fx += ax; fy += ay; fz += az;
-        tx += py * az - pz * ay; ty += pz * ax - px * az; tz += px * ay - py * ax;
+      for (int p = PS[i]; p < PS[i + 1]; ++p) {
+        const EntryEffect& e = PEff[p];
+        fx -= e.force.x(); fy -= e.force.y(); fz -= e.force.z();
+        tx -= e.torque.x(); ty -= e.torque.y(); tz -= e.torque.z();
+      }
+      for (int k = NbS[i]; k < NbS[i + 1]; ++k) {
+        const EntryEffect& e = OEff[k];
+        fx += e.force.x(); fy += e.force.y(); fz += e.force.z();
+        tx += e.torque.x(); ty += e.torque.y(); tz += e.torque.z();
       }
       const Eigen::Vector3d qf(fx, fy, fz), qt(tx, ty, tz);
       F += qf;
