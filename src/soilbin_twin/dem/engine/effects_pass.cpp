@@ -53,11 +53,25 @@ void runEffects(const std::vector<std::unique_ptr<ContactEffect>>& effects, Effe
     if (e->contacts() != skip) e->accumulate(b, force);
 }
 
+// Entry k (spheres i, j) touches with effect force `force` at `point`: its two records
+// (effectsIndex()). The torques are those the integration's fold computed from the contact
+// point before: x_i and x_j do not change between the pair pass and their integration.
+struct PairEffectStore {
+  const Eigen::Vector3d* x;
+  EntryEffect* own;
+  EntryEffect* partner;
+  const int32_t* partner_pos;
+  void operator()(int k, int i, int j, const Eigen::Vector3d& point, const Eigen::Vector3d& force) const {
+    own[k] = EntryEffect{force, (point - x[i]).cross(force)};
+    partner[partner_pos[k]] = EntryEffect{force, (point - x[j]).cross(force)};
+  }
+};
+
 }  // namespace
 
 // At a rebuild (or any invalidateCaches()): the partner index, and every entry's effect
 // records set to +0. From then on an entry's records are nonzero only while it touches:
-// the pair passes write them for every touching pair (storePairEffect()) and set them back
+// the pair passes write them for every touching pair (PairEffectStore) and set them back
 // to +0 when the pair comes apart (clearPairEffect(), pair_pass.cpp), so the integration
 // adds every record of a sphere without testing touched[k]. That adds +-0 where the old
 // fold skipped: the same bits, because the sums it adds to are never -0 (they start at +0,
@@ -75,13 +89,6 @@ void Simulation::Impl::effectsIndex() {
   partner_pos.resize(M);
   std::vector<int32_t> fill(partner_start.begin(), partner_start.end() - 1);
   for (size_t k = 0; k < M; ++k) partner_pos[k] = fill[nb_j[k]]++;  // ascending k for each partner
-}
-
-// The torques are those the integration's fold computed from the contact point before:
-// x_i and x_j do not change between the pair pass and their integration.
-void Simulation::Impl::storePairEffect(int k, int i, int j, const Eigen::Vector3d& point, const Eigen::Vector3d& force) {
-  own_effect[k] = EntryEffect{force, (point - x[i]).cross(force)};
-  partner_effect[partner_pos[k]] = EntryEffect{force, (point - x[j]).cross(force)};
 }
 
 // The kernel chunk's touching pairs: particle, overlap and r* are read where the chunk
@@ -115,7 +122,8 @@ void Simulation::Impl::pairChunkEffects(const PairChunk& ch, int n, size_t S, Ef
   b.overlap = out + detail::kDelta * S;
   b.r_star = in + detail::kRstar * S;
   runEffects(effects, EffectContacts::kGeometry, b, eb.force.data());
-  for (int c = 0; c < n; ++c) storePairEffect(Ck[c], Ci[c], Cj[c], eb.point[c], eb.force[c]);
+  const PairEffectStore store{X, own_effect.data(), partner_effect.data(), partner_pos.data()};
+  for (int c = 0; c < n; ++c) store(Ck[c], Ci[c], Cj[c], eb.point[c], eb.force[c]);
 }
 
 // The pairs' effect forces wait by list entry until the integration folds them into each
@@ -125,9 +133,10 @@ void Simulation::Impl::pairChunkEffects(const PairChunk& ch, int n, size_t S, Ef
 void Simulation::Impl::pairBatchEffects(size_t n, EffectBatch& eb) {
   if (n == 0) return;
   runEffects(effects, EffectContacts::kGeometry, eb.view(n), eb.force.data());
+  const PairEffectStore store{x.data(), own_effect.data(), partner_effect.data(), partner_pos.data()};
   for (size_t c = 0; c < n; ++c) {
     const int k = eb.entry[c];
-    storePairEffect(k, nb_i[k], nb_j[k], eb.point[c], eb.force[c]);
+    store(k, nb_i[k], nb_j[k], eb.point[c], eb.force[c]);
   }
 }
 

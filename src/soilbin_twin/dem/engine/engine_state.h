@@ -409,8 +409,6 @@ struct Simulation::Impl {
   void pairChunkEffects(const engine::PairChunk& ch, int n, size_t stride, engine::EffectBatch& eb);
   // the same for the scalar pair loop's contacts collected in eb (n of them)
   void pairBatchEffects(size_t n, engine::EffectBatch& eb);
-  // entry k (spheres i, j) touches with effect force `force` at `point`: both records
-  void storePairEffect(int k, int i, int j, const Eigen::Vector3d& point, const Eigen::Vector3d& force);
   // entry k came apart: both records back to +0
   void clearPairEffect(int k) {
     own_effect[k] = partner_effect[partner_pos[k]] = engine::EntryEffect{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
