@@ -4,8 +4,9 @@
 // case "bed" (settled bed, no tool) and case "tool" (a 10 x 50 mm tine, 0.15 m deep, pulled
 // at 0.5 m/s in +x; the same geometry as bench/dem/liggghts/in.bench_tool, described in
 // bench/dem/README.md).
-// Prints particle-steps per second, bytes per particle and the tool force (mean of 10
-// samples every 100 steps, as the LIGGGHTS deck's fix ave/time 10 10 100).
+// Prints particle-steps per second, bytes per particle (by part: the MEMORY line) and the
+// tool force (mean of 10 samples every 100 steps, as the LIGGGHTS deck's fix ave/time 10 10
+// 100).
 //
 // Usage: dem_bench --scene config/dem/bench_scene.yaml [--cache DIR] [--threads N]
 //                  [--steps N] [--case bed|tool] [--force-out FILE] [--count N]

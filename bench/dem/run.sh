@@ -108,6 +108,7 @@ echo "1-min load after: $(cut -d' ' -f1 /proc/loadavg)"
 echo "RATIO 1 thread / 1 rank = ${RATE[q1]} ; 2 threads / 2 ranks = ${RATE[q2]} (goal >= 3; medians of the rounds' ratios: ${ALL[q1]}/ ${ALL[q2]})"
 echo "EFFECT $EFFECT at 2 threads: ${RATE[e2]} p-steps/s against the baseline's ${RATE[s2]}, ratio ${RATE[qe]} (goal >= 0.9; median of the rounds' ratios: ${ALL[qe]})"
 echo "bytes per particle: soilbin ${BYTES} (all per-sphere and per-contact arrays, 2 threads); LIGGGHTS ~${LIG_BYTES} ('Memory usage per processor' / atoms, 1 rank)"
+grep -a '^MEMORY' out.soilbin_t2 | sed 's/^MEMORY bytes_per_particle=[^ ]* /  soilbin by part (bytes per particle): /' || true
 echo "tool force, mean over t = ${TA}-${TB} s (force on the tine, N; draft = -Fx):"
 read -r a b n <<< "$(force_stats force_soilbin_t2.txt 1 3 5 "$TA" "$TB")"
 printf "  %-24s Fx %8s  Fz %8s  (%s samples)\n" "soilbin (2 threads)" "$a" "$b" "$n"
