@@ -4,8 +4,9 @@
 // case "bed" (settled bed, no tool) and case "tool" (a 10 x 50 mm tine, 0.15 m deep, pulled
 // at 0.5 m/s in +x; the same geometry as bench/dem/liggghts/in.bench_tool, described in
 // bench/dem/README.md).
-// Prints particle-steps per second, bytes per particle and the tool force (mean of 10
-// samples every 100 steps, as the LIGGGHTS deck's fix ave/time 10 10 100).
+// Prints particle-steps per second, bytes per particle (by part: the MEMORY line) and the
+// tool force (mean of 10 samples every 100 steps, as the LIGGGHTS deck's fix ave/time 10 10
+// 100).
 //
 // Usage: dem_bench --scene config/dem/bench_scene.yaml [--cache DIR] [--threads N]
 //                  [--steps N] [--case bed|tool] [--force-out FILE] [--count N]
@@ -187,6 +188,11 @@ int main(int argc, char** argv) {
                 static_cast<double>(sim->stats().list_entries) / sim->sphereCount(), cpu,
                 static_cast<double>(sim->sphereCount()) * steps / cpu,
                 static_cast<unsigned long long>(sim->stateHash()), effect_names.c_str(), active_sum / std::max(1L, steps));
+    const Simulation::MemoryAccount mem = sim->memoryAccount();
+    std::printf("MEMORY bytes_per_particle=%.0f sphere_arrays=%.0f thread_accumulators=%.0f pair_history=%.0f "
+                "geometry_history=%.0f neighbour_list=%.0f other=%.0f\n",
+                mem.total(), mem.sphere_arrays, mem.thread_accumulators, mem.pair_history, mem.geometry_history,
+                mem.neighbour_list, mem.other);
     if (mesh >= 0) {
       if (nwin > 0)
         std::printf("TOOLFORCE engine=soilbin window_s=0.09-0.18 mean_fx_n=%.1f mean_fz_n=%.1f mean_abs_f_n=%.1f samples=%d\n",
