@@ -1,0 +1,81 @@
+#!/usr/bin/python3
+# SPDX-License-Identifier: MIT
+"""Writes the scene and the twin scenarios of bench/paper/run.sh into OUT_DIR: the paper's
+scene (config/twin/paper_scene.yaml: spheres of 2900 kg/m^3, filled to 0.45 m, the sensor 0.2 m
+deep) and its HP and sweep scenarios (paper_hp.yaml, paper_sweep.yaml) with all paths made
+absolute, the bed LENGTH_M long and WIDTH_M wide (the paper: 3.0 x 0.7 m) centred on the
+sensor at bin x 1.5 m, and the active region of the twin (twin.active_region)."""
+import argparse
+import os
+
+import yaml
+
+REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+TWIN = os.path.join(REPO, "config", "twin")
+
+
+def load(name):
+    with open(os.path.join(TWIN, name)) as f:
+        return yaml.safe_load(f)
+
+
+def absolute(path):
+    return os.path.normpath(os.path.join(TWIN, path))
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("out_dir")
+    ap.add_argument("--length-m", type=float, default=3.0)
+    ap.add_argument("--width-m", type=float, default=0.7)
+    ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--bed-cache", default="/tmp/soilbin_twin_beds")
+    ap.add_argument("--ahead-m", type=float, default=0.3, help="active region ahead of the tool tip [m]")
+    ap.add_argument("--no-region", action="store_true", help="integrate every sphere (no active region)")
+    ap.add_argument("--no-sensor", action="store_true", help="the HP without the buried sensor")
+    ap.add_argument("--replay-time-step-s", type=float, default=0.0,
+                    help="twin.replay_time_step_s (0: the scene's 20 %% of the Rayleigh step)")
+    a = ap.parse_args()
+    if not 0.5 <= a.length_m <= 3.0 or not 0.3 <= a.width_m <= 0.7:
+        ap.error(f"--length-m {a.length_m} must be in [0.5, 3.0] and --width-m {a.width_m} in [0.3, 0.7] (the paper's bin)")
+    os.makedirs(a.out_dir, exist_ok=True)
+
+    scene = load("paper_scene.yaml")
+    scene["dem"]["materials_file"] = absolute(scene["dem"]["materials_file"])
+    scene["dem"]["threads"] = a.threads
+    scene["bed"]["box_m"] = [a.length_m, a.width_m, scene["bed"]["box_m"][2]]
+    scene["bed"]["seed"] = a.seed
+    scene["sensor"]["center_xy_m"] = [a.length_m / 2, a.width_m / 2]
+    with open(os.path.join(a.out_dir, "scene.yaml"), "w") as f:
+        f.write("# SPDX-License-Identifier: MIT\n# written by bench/paper/make_configs.py\n")
+        yaml.safe_dump(scene, f, sort_keys=False)
+
+    # the box is centred on the sensor at bin x 1.5 m
+    box_start = 1.5 - a.length_m / 2
+    regions = {  # in the tool's frame; the HP body reaches 0.328 m behind the cone tip
+        "hp": {"ahead_m": a.ahead_m, "behind_m": 0.45, "half_width_m": min(0.25, a.width_m / 2), "below_m": 0.1},
+        "sweep": {"ahead_m": a.ahead_m, "behind_m": 0.35, "half_width_m": min(0.3, a.width_m / 2), "below_m": 0.1},
+    }
+    for tool, name in (("hp", "paper_hp.yaml"), ("sweep", "paper_sweep.yaml")):
+        t = load(name)["twin"]
+        t["scene_file"] = os.path.abspath(os.path.join(a.out_dir, "scene.yaml"))
+        t["measured_meshes"] = [absolute(m) for m in t["measured_meshes"]]
+        if "other_meshes" in t:
+            t["other_meshes"] = [absolute(m) for m in t["other_meshes"]]
+        t["box_start_bin_x_m"] = box_start
+        t["bed_cache_dir"] = a.bed_cache
+        if tool == "hp" and a.no_sensor:
+            t["place_sensor"] = False
+        if a.replay_time_step_s > 0:
+            t["replay_time_step_s"] = a.replay_time_step_s
+        if not a.no_region:
+            t["active_region"] = dict(regions[tool], wake_margin_m=0.01, refreeze_below_speed_mps=0.01,
+                                      wake_neighbor_speed_mps=0.02)
+        with open(os.path.join(a.out_dir, tool + ".yaml"), "w") as f:
+            f.write("# SPDX-License-Identifier: MIT\n# written by bench/paper/make_configs.py\n")
+            yaml.safe_dump({"twin": t}, f, sort_keys=False)
+
+
+if __name__ == "__main__":
+    main()

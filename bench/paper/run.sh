@@ -1,0 +1,51 @@
+#!/bin/bash
+# SPDX-License-Identifier: MIT
+# The paper's HP and sweep passes replayed by the twin at the paper's geometry: spheres of
+# 2900 kg/m^3 (config/twin/paper_scene.yaml, Tables 1-2), the HP cone 0.25 m deep with its
+# body, the buried sensor 0.2 m deep in the cone's plane, the 0.3 m sweep at 0.25 m, both at
+# 0.5 m/s as recorded through the measurement chain from the analytic pass
+# (config/truth/analytic_pass.yaml, 3 m). The bed is LENGTH_M x WIDTH_M (default the paper's
+# 3.0 x 0.7 m) centred on the sensor; the twin runs with its active region (twin.active_region,
+# written by make_configs.py) unless REGION=0, and a replay step of STEP_S (default 1.8e-5 s,
+# about twice the scene's 20 % of the Rayleigh step; 0: the scene's). Prints the cost (bed build, wall time,
+# sphere-steps/s, active spheres) and the paper's DEM observations beside ours, against the
+# targets of issue 14; writes figures in the style of the paper's Figs 10, 14 and 16.
+#   [LENGTH_M=3.0] [WIDTH_M=0.7] [TOOLS="hp sweep"] [REGION=1] [AHEAD_M=0.3] [STEP_S=1.8e-5] [THREADS=2] [SENSOR=1]
+#   bench/paper/run.sh [BUILD_DIR] [WORK_DIR]
+# Not yet here: the VP points, the other three models of the paper (clumps, 2000 kg/m^3).
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+REPO="$(pwd)"
+BUILD="$(cd "${1:-build}" && pwd)"
+LENGTH_M=${LENGTH_M:-3.0}; WIDTH_M=${WIDTH_M:-0.7}; TOOLS=${TOOLS:-"hp sweep"}
+REGION=${REGION:-1}; AHEAD_M=${AHEAD_M:-0.3}; STEP_S=${STEP_S:-1.8e-5}; THREADS=${THREADS:-2}; SENSOR=${SENSOR:-1}
+WORK="${2:-$BUILD/bench_paper/L${LENGTH_M}_W${WIDTH_M}_region${REGION}_step${STEP_S}_sensor${SENSOR}}"
+BIN="$BUILD/devel/lib/soilbin_twin"
+[ -x "$BIN/soilbin" ] || { echo "bench/paper: $BIN/soilbin not built (make build)" >&2; exit 2; }
+mkdir -p "$WORK"; WORK="$(cd "$WORK" && pwd)"
+echo "bench/paper: bed ${LENGTH_M} x ${WIDTH_M} m, tools: $TOOLS, active region: $REGION (ahead ${AHEAD_M} m), replay step $STEP_S s (0: the scene's), $THREADS threads; work folder $WORK"
+echo "machine: $(nproc) cores; load $(cut -d' ' -f1-3 /proc/loadavg); $(date -u '+%Y-%m-%d %H:%M UTC')"
+
+# The measured pass: the paper's 3 m at 0.5 m/s, 0.25 m deep, through the chain (about 1 min).
+BAG=$(ls "$WORK"/bags/*.bag 2>/dev/null | head -1 || true)
+if [ -z "$BAG" ]; then
+  scripts/record_passes.sh "$BUILD" config/truth/analytic_pass.yaml "$WORK/bags" "$WORK/logs" \
+    "--tool hp_sweep --speed-mps 0.5 --distance-m 3.0 --depth-m 0.25 --timeout-s 60" > "$WORK/logs_record.txt" 2>&1 ||
+    { tail -20 "$WORK/logs_record.txt" >&2; exit 1; }
+  BAG=$(ls "$WORK"/bags/*.bag | head -1)
+fi
+
+EXTRA=()
+[ "$REGION" = 1 ] || EXTRA+=(--no-region)
+[ "$SENSOR" = 1 ] || EXTRA+=(--no-sensor)
+/usr/bin/python3 bench/paper/make_configs.py "$WORK/config" --length-m "$LENGTH_M" --width-m "$WIDTH_M" \
+  --ahead-m "$AHEAD_M" --replay-time-step-s "$STEP_S" --threads "$THREADS" --bed-cache "$WORK/beds" "${EXTRA[@]}"
+for tool in $TOOLS; do
+  if [ ! -f "$WORK/$tool.run.yaml" ]; then
+    echo "== $tool: soilbin twin (progress in $WORK/$tool.log)"
+    "$BIN/soilbin" twin "$BAG" --scenario "$WORK/config/$tool.yaml" --out "$WORK/$tool.run.part.yaml" \
+      > "$WORK/$tool.cost.txt" 2> "$WORK/$tool.log" || { tail -5 "$WORK/$tool.log" >&2; exit 1; }
+    mv "$WORK/$tool.run.part.yaml" "$WORK/$tool.run.yaml"
+  fi
+done
+/usr/bin/python3 bench/paper/summarize.py "$WORK" $TOOLS

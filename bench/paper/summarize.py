@@ -1,0 +1,163 @@
+#!/usr/bin/python3
+# SPDX-License-Identifier: MIT
+"""Prints the table of bench/paper/run.sh from the run records in WORK_DIR (TOOL.run.yaml,
+TOOL.cost.txt) beside the paper's DEM observations (spheres, 2900 kg/m^3) and the targets of
+issue 14, and writes figures in the style of the paper's Figs 10, 14 and 16 to WORK_DIR/figures.
+
+Windows along the box (the tool tip's travel x from the box's start, L the box length): the
+steady window is 0.2 L .. 0.65 L (for the paper's 3 m: 0.6 .. 1.95 m, after the entry rise and
+before the last metre's wall rise), the end window the last third."""
+import os
+import re
+import sys
+
+import yaml
+
+PAPER = {
+    "sensor_mm": (441.4, 18.7, 40.7),  # forward, up, left: the sensor's end displacement (Fig. 10)
+    "sensor_still_mm": 1000.0,        # the sensor does not move for the first 1000 mm of HP travel
+    "bulk_density": 1402.0,           # kg/m^3, spheres of 2900 kg/m^3
+    "hp_cone_area_m2": 3.33e-4,       # projected cross-section of the HP cone
+}
+TARGETS = {"hp_wall_s": 1800.0, "sweep_wall_s": 1800.0, "bed_build_s": 600.0, "bulk_density_rel": 0.05,
+           "sensor_forward_rel": 0.30}
+
+
+def load_run(path):
+    with open(path) as f:
+        doc = yaml.safe_load(f)
+    cols = doc["pass"]["columns"]
+    rows = doc["pass"]["rows"]
+    data = {c: [r[k] for r in rows] for k, c in enumerate(cols)}
+    return data, doc.get("metadata", {})
+
+
+def cost(path):
+    line = ""
+    if os.path.exists(path):
+        for l in open(path):
+            if l.startswith("cost:"):
+                line = l
+    nums = lambda pat: float(re.search(pat, line).group(1)) if re.search(pat, line) else float("nan")
+    return {"prepare_s": nums(r"ready in ([\d.]+) s"), "wall_s": nums(r"replay ([\d.]+) s wall"),
+            "steps": nums(r"wall, (\d+) steps"), "rate": nums(r"steps, ([\d.e+]+) sphere-steps/s"),
+            "active_rate": nums(r", ([\d.e+]+) active sphere-steps/s"), "active": nums(r"s, (\d+) of"),
+            "spheres": nums(r"of (\d+) spheres")}
+
+
+def mean(v):
+    return sum(v) / len(v) if v else float("nan")
+
+
+def window(x, y, lo, hi):
+    return [b for a, b in zip(x, y) if lo <= a <= hi]
+
+
+def verdict(ok):
+    return "met" if ok else "MISSED"
+
+
+def main():
+    work, tools = sys.argv[1], sys.argv[2:] or ["hp", "sweep"]
+    figs = os.path.join(work, "figures")
+    os.makedirs(figs, exist_ok=True)
+    rows = []
+    plots = {}
+    for tool in tools:
+        path = os.path.join(work, tool + ".run.yaml")
+        if not os.path.exists(path):
+            rows.append((tool, "not run", "", ""))
+            continue
+        data, meta = load_run(path)
+        c = cost(os.path.join(work, tool + ".cost.txt"))
+        start = meta.get("box_start_bin_x_m", 0.0)
+        keep = [k for k, v in enumerate(data["x_m"]) if v - start >= 0]  # the record's rest row at bin x 0 lies before the box
+        data = {c: [v[k] for k in keep] for c, v in data.items()}
+        x = [v - start for v in data["x_m"]]
+        length = max(x)
+        lo, hi = 0.2 * length, 0.65 * length
+        column = "hp_cone_force_n" if tool == "hp" else "sweep_force_n"
+        f = data[column]
+        steady, end = mean(window(x, f, lo, hi)), mean(window(x, f, length * 2 / 3, length))
+        plots[tool] = (x, f)
+        rows.append((f"{tool}: bed", f"{meta.get('spheres', 0):.0f} spheres, bulk density "
+                     f"{meta.get('bulk_density_kg_per_m3', 0):.0f} kg/m^3 (away from the walls "
+                     f"{meta.get('core_bulk_density_kg_per_m3', 0):.0f})", f"{PAPER['bulk_density']:.0f} kg/m^3 (within 5 %)",
+                     verdict(abs(meta.get("bulk_density_kg_per_m3", 0) / PAPER["bulk_density"] - 1) <= TARGETS["bulk_density_rel"])))
+        cached = c["prepare_s"] < 5.0
+        rows.append((f"{tool}: bed and tool ready", "read from the cache (not timed here)" if cached else
+                     f"{c['prepare_s']:.0f} s (deposition, trench and sensor, tool)",
+                     f"<= {TARGETS['bed_build_s']:.0f} s per seed", "" if cached else verdict(c["prepare_s"] <= TARGETS["bed_build_s"])))
+        wall_target = TARGETS[tool + "_wall_s"]
+        rows.append((f"{tool}: replay wall time", f"{c['wall_s']:.0f} s for {length:.2f} m of travel "
+                     f"({c['steps']:.0f} steps, time step {meta.get('time_step_s', 0):.3g} s)",
+                     f"<= {wall_target:.0f} s for 3 m",
+                     verdict(c["wall_s"] * 3.0 / max(length, 1e-9) <= wall_target) +
+                     f" (x{c['wall_s'] * 3.0 / max(length, 1e-9) / wall_target:.2f} of the target, scaled to 3 m)"))
+        rows.append((f"{tool}: speed", f"{c['rate']:.3g} sphere-steps/s, {c['active_rate']:.3g} active; "
+                     f"{c['active']:.0f} of {c['spheres']:.0f} spheres active on average", "", ""))
+        if tool == "hp":
+            area = PAPER["hp_cone_area_m2"]
+            rows.append(("hp: CPR", f"steady {steady / area / 1e3:.0f} kPa (x {lo:.2f}-{hi:.2f} m), last third "
+                         f"{end / area / 1e3:.0f} kPa ({(end / steady - 1) * 100:+.0f} %)",
+                         "rise, fluctuation about a mean, wall rise in the last 1 m", ""))
+            if "sensor_x_m" in data:
+                sx, sy, sz = data["sensor_x_m"], data["sensor_y_m"], data["sensor_z_m"]
+                d = ((sx[-1] - sx[0]) * 1e3, (sz[-1] - sz[0]) * 1e3, (sy[-1] - sy[0]) * 1e3)
+                moved = next((xi for xi, a, b, cc in zip(x, sx, sy, sz)
+                              if ((a - sx[0]) ** 2 + (b - sy[0]) ** 2 + (cc - sz[0]) ** 2) ** 0.5 > 0.005), None)
+                rows.append(("hp: sensor end displacement", f"{d[0]:.1f} ahead, {d[1]:.1f} up, {d[2]:.1f} left (mm)",
+                             "441.4 ahead, 18.7 up, 40.7 left",
+                             verdict(abs(d[0] / PAPER["sensor_mm"][0] - 1) <= TARGETS["sensor_forward_rel"]) +
+                             f" (forward {d[0] / PAPER['sensor_mm'][0] * 100:.0f} % of the paper's)"))
+                sensor_box_x = sx[0] - start
+                rows.append(("hp: sensor starts moving", "never" if moved is None else
+                             f"at {moved * 1e3:.0f} mm of HP travel ({(sensor_box_x - moved) * 1e3:.0f} mm before the tip reaches it)",
+                             "after 1000 mm of HP travel (sensor at 1500 mm)", ""))
+                plots["sensor"] = (sx, sy, sz, x)
+        else:
+            rows.append(("sweep: draught", f"steady {steady:.0f} N (x {lo:.2f}-{hi:.2f} m), last third {end:.0f} N "
+                         f"({(end / steady - 1) * 100:+.0f} %)", "steady after the rise, then wall rise", ""))
+    rows.append(("moving zone ahead of the HP at 2 m", "not measured (needs the particle velocities)",
+                 "~300 mm at cone depth, > 500 mm at the surface", ""))
+    w = [max(len(r[k]) for r in rows) for k in range(4)]
+    print(f"{'':{w[0]}}  {'ours':{w[1]}}  {'paper / target':{w[2]}}  verdict")
+    for r in rows:
+        print(f"{r[0]:{w[0]}}  {r[1]:{w[1]}}  {r[2]:{w[2]}}  {r[3]}")
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        print("figures: matplotlib missing (python3-matplotlib)")
+        return
+    if "hp" in plots:
+        x, f = plots["hp"]
+        plt.figure(figsize=(7, 3.5))
+        plt.plot([v * 1e3 for v in x], [v / PAPER["hp_cone_area_m2"] / 1e3 for v in f], lw=0.8)
+        plt.xlabel("HP displacement [mm]"); plt.ylabel("horizontal CPR [kPa]"); plt.title("HP CPR (cf. paper Fig. 14)")
+        plt.tight_layout(); plt.savefig(os.path.join(figs, "fig14_hp_cpr.png"), dpi=120); plt.close()
+    if "sweep" in plots:
+        x, f = plots["sweep"]
+        plt.figure(figsize=(7, 3.5))
+        plt.plot([v * 1e3 for v in x], f, lw=0.8)
+        plt.xlabel("tool displacement [mm]"); plt.ylabel("draught force [N]"); plt.title("sweep draught (cf. paper Fig. 16)")
+        plt.tight_layout(); plt.savefig(os.path.join(figs, "fig16_sweep_draught.png"), dpi=120); plt.close()
+    if "sensor" in plots:
+        sx, sy, sz, _ = plots["sensor"]
+        fig, ax = plt.subplots(1, 2, figsize=(9, 3.5))
+        ax[0].plot([(v - sx[0]) * 1e3 for v in sx], [(v - sz[0]) * 1e3 for v in sz]); ax[0].set_xlabel("ahead [mm]")
+        ax[0].set_ylabel("up [mm]"); ax[0].set_title("sensor, side view")
+        ax[1].plot([(v - sx[0]) * 1e3 for v in sx], [(v - sy[0]) * 1e3 for v in sy]); ax[1].set_xlabel("ahead [mm]")
+        ax[1].set_ylabel("left [mm]"); ax[1].set_title("sensor, top view")
+        for a in ax:
+            a.plot([PAPER["sensor_mm"][0]], [PAPER["sensor_mm"][1] if a is ax[0] else PAPER["sensor_mm"][2]], "r*",
+                   label="paper's end position")
+            a.legend(fontsize=7)
+        fig.suptitle("displacement sensor (cf. paper Fig. 10)")
+        fig.tight_layout(); fig.savefig(os.path.join(figs, "fig10_sensor.png"), dpi=120); plt.close(fig)
+    print(f"figures: {figs}")
+
+
+if __name__ == "__main__":
+    main()
