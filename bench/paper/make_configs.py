@@ -34,6 +34,9 @@ def main():
     ap.add_argument("--ahead-m", type=float, default=0.3, help="active region ahead of the tool tip [m]")
     ap.add_argument("--no-region", action="store_true", help="integrate every sphere (no active region)")
     ap.add_argument("--no-sensor", action="store_true", help="the HP without the buried sensor")
+    ap.add_argument("--sensor-yield-pa", type=float, default=0.0,
+                    help="the sensor material's yield strength instead of the paper's 5.35e5 Pa (an experiment on the "
+                         "soil-sensor stiffness, K1 = 5 R* min(Y1, Y2))")
     ap.add_argument("--replay-time-step-s", type=float, default=0.0,
                     help="twin.replay_time_step_s (0: the scene's 20 %% of the Rayleigh step)")
     a = ap.parse_args()
@@ -43,6 +46,14 @@ def main():
 
     scene = load("paper_scene.yaml")
     scene["dem"]["materials_file"] = absolute(scene["dem"]["materials_file"])
+    if a.sensor_yield_pa > 0:
+        with open(scene["dem"]["materials_file"]) as f:
+            materials = yaml.safe_load(f)
+        materials["dem"]["materials"]["displacement_sensor"]["yield_strength_pa"] = a.sensor_yield_pa
+        scene["dem"]["materials_file"] = os.path.abspath(os.path.join(a.out_dir, "materials.yaml"))
+        with open(scene["dem"]["materials_file"], "w") as f:
+            f.write("# SPDX-License-Identifier: MIT\n# written by bench/paper/make_configs.py (sensor yield strength changed)\n")
+            yaml.safe_dump(materials, f, sort_keys=False)
     scene["dem"]["threads"] = a.threads
     scene["bed"]["box_m"] = [a.length_m, a.width_m, scene["bed"]["box_m"][2]]
     scene["bed"]["seed"] = a.seed

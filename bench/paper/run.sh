@@ -10,7 +10,7 @@
 # about twice the scene's 20 % of the Rayleigh step; 0: the scene's). Prints the cost (bed build, wall time,
 # sphere-steps/s, active spheres) and the paper's DEM observations beside ours, against the
 # targets of issue 14; writes figures in the style of the paper's Figs 10, 14 and 16.
-#   [LENGTH_M=3.0] [WIDTH_M=0.7] [TOOLS="hp sweep"] [REGION=1] [AHEAD_M=0.3] [STEP_S=1.8e-5] [THREADS=2] [SENSOR=1]
+#   [LENGTH_M=3.0] [WIDTH_M=0.7] [TOOLS="hp sweep"] [REGION=1] [AHEAD_M=0.3] [STEP_S=1.8e-5] [THREADS=2] [SENSOR=1] [SENSOR_YIELD_PA=]
 #   bench/paper/run.sh [BUILD_DIR] [WORK_DIR]
 # Not yet here: the VP points, the other three models of the paper (clumps, 2000 kg/m^3).
 set -euo pipefail
@@ -18,8 +18,8 @@ cd "$(dirname "$0")/../.."
 REPO="$(pwd)"
 BUILD="$(cd "${1:-build}" && pwd)"
 LENGTH_M=${LENGTH_M:-3.0}; WIDTH_M=${WIDTH_M:-0.7}; TOOLS=${TOOLS:-"hp sweep"}
-REGION=${REGION:-1}; AHEAD_M=${AHEAD_M:-0.3}; STEP_S=${STEP_S:-1.8e-5}; THREADS=${THREADS:-2}; SENSOR=${SENSOR:-1}
-WORK="${2:-$BUILD/bench_paper/L${LENGTH_M}_W${WIDTH_M}_region${REGION}_step${STEP_S}_sensor${SENSOR}}"
+REGION=${REGION:-1}; AHEAD_M=${AHEAD_M:-0.3}; STEP_S=${STEP_S:-1.8e-5}; THREADS=${THREADS:-2}; SENSOR=${SENSOR:-1}; SENSOR_YIELD_PA=${SENSOR_YIELD_PA:-}
+WORK="${2:-$BUILD/bench_paper/L${LENGTH_M}_W${WIDTH_M}_region${REGION}_step${STEP_S}_sensor${SENSOR}${SENSOR_YIELD_PA:+_Y$SENSOR_YIELD_PA}}"
 BIN="$BUILD/devel/lib/soilbin_twin"
 [ -x "$BIN/soilbin" ] || { echo "bench/paper: $BIN/soilbin not built (make build)" >&2; exit 2; }
 mkdir -p "$WORK"; WORK="$(cd "$WORK" && pwd)"
@@ -38,6 +38,7 @@ fi
 EXTRA=()
 [ "$REGION" = 1 ] || EXTRA+=(--no-region)
 [ "$SENSOR" = 1 ] || EXTRA+=(--no-sensor)
+[ -z "$SENSOR_YIELD_PA" ] || EXTRA+=(--sensor-yield-pa "$SENSOR_YIELD_PA")
 /usr/bin/python3 bench/paper/make_configs.py "$WORK/config" --length-m "$LENGTH_M" --width-m "$WIDTH_M" \
   --ahead-m "$AHEAD_M" --replay-time-step-s "$STEP_S" --threads "$THREADS" --bed-cache "$WORK/beds" "${EXTRA[@]}"
 for tool in $TOOLS; do
