@@ -278,6 +278,10 @@ ClumpTemplate sensorTemplate(const SceneConfig& sc) {
   return ClumpTemplate("displacement_sensor", sc.sensor.spheres, mat.density_kg_per_m3, sc.sensor.mass_kg);
 }
 
+bool trenchSettlesItsZone(const SceneConfig& sc) {
+  return sc.sensor.trench_length_m + 2 * kTrenchSettleMarginM < sc.bed.box_m.x() / 3;
+}
+
 TrenchReport trenchAndPlace(const SceneConfig& sc, Simulation& sim, std::optional<bool> confine_settle) {
   const auto& s = sc.sensor;
   const ClumpTemplate tpl = sensorTemplate(sc);
@@ -332,8 +336,7 @@ TrenchReport trenchAndPlace(const SceneConfig& sc, Simulation& sim, std::optiona
   BedReport settle_rep;
   double ztop = 0.0;
   for (const auto& p : sim.positions()) ztop = std::max(ztop, p.z());
-  const double zone_m = x1 - x0 + 2 * kTrenchSettleMarginM;
-  const bool confine = confine_settle.value_or(zone_m < sc.bed.box_m.x() / 3);
+  const bool confine = confine_settle.value_or(trenchSettlesItsZone(sc));
   if (confine) {  // the bed beyond the zone is at rest: hold it (issue 14, bounded cost)
     ActiveRegion zone;
     zone.enabled = true;

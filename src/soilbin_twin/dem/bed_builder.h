@@ -98,5 +98,8 @@ ClumpTemplate sensorTemplate(const SceneConfig& scene);
 TrenchReport trenchAndPlace(const SceneConfig& scene, Simulation& sim, std::optional<bool> confine_settle = {});
 /// Soil settled with the trench on each side of it when the settling is confined [m].
 constexpr double kTrenchSettleMarginM = 0.1;
+/// Whether trenchAndPlace() confines the settling by default: the trench with
+/// kTrenchSettleMarginM on each side is less than a third of the box length.
+bool trenchSettlesItsZone(const SceneConfig& scene);
 
 }  // namespace soilbin_twin::dem

@@ -95,7 +95,7 @@ TrenchedBed loadTrenchedBed(const dem::SceneConfig& scene, const std::string& ca
        << s.depth_m << " " << s.trench_length_m;
   for (const auto& e : s.spheres) text << " " << e.offset_m.transpose() << " " << e.radius_m;
   // a long bed settles only the trench's zone (dem::trenchAndPlace)
-  if (s.trench_length_m + 2 * dem::kTrenchSettleMarginM < base.bed.box_m.x() / 3) text << " settled in its zone";
+  if (dem::trenchSettlesItsZone(base)) text << " settled in its zone";
   const uint64_t key = fnv1a(text.str());
   char name[64];
   std::snprintf(name, sizeof(name), "/trench_%016llx", static_cast<unsigned long long>(key));
@@ -326,12 +326,9 @@ void TwinReplay::applyActiveRegion() {
 }
 
 void TwinReplay::sampleActiveSpheres(int64_t steps) {
-  const double active = static_cast<double>(sim_->stats().active_spheres);
-  active_sphere_sum_ += active;
-  ++active_samples_;
   steps_ += steps;
   sphere_steps_ += static_cast<double>(steps) * sim_->sphereCount();
-  active_sphere_steps_ += static_cast<double>(steps) * active;
+  active_sphere_steps_ += static_cast<double>(steps) * static_cast<double>(sim_->stats().active_spheres);
 }
 
 bool TwinReplay::advance() {
@@ -397,7 +394,7 @@ core::TruthRun TwinReplay::record() const {
   run.metadata["box_start_bin_x_m"] = config_.box_start_bin_x_m;
   // Every sphere integrated unless the scenario has an active region (then the mean over the run).
   run.metadata["simulated_spheres"] = sim_ ? sim_->sphereCount() : 0;  // after the tool's footprint, clump elements included
-  run.metadata["mean_active_spheres"] = active_samples_ > 0 ? active_sphere_sum_ / active_samples_ : run.metadata["simulated_spheres"];
+  run.metadata["mean_active_spheres"] = steps_ > 0 ? active_sphere_steps_ / steps_ : run.metadata["simulated_spheres"];
   if (config_.active_region.enabled) {
     const auto& a = config_.active_region;
     run.metadata["active_region_ahead_m"] = a.ahead_m;

@@ -123,8 +123,6 @@ class TwinReplay {
     Eigen::Quaterniond sensor_q;
   };
   std::vector<Row> rows_;
-  double active_sphere_sum_ = 0.0;  // sum of stats().active_spheres over the output periods
-  int64_t active_samples_ = 0;
   double prepare_wall_s_ = 0.0;
   int64_t steps_ = 0;               // steps since prepare()
   double sphere_steps_ = 0.0, active_sphere_steps_ = 0.0;

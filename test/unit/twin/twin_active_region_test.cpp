@@ -236,8 +236,9 @@ TEST(TwinActiveRegionAccuracy, RegionWithTwiceTheStepAgreesWithTheFullReplay) {
     const Ensemble full = ensemble(scenario, false), fast = ensemble(scenario, true, kFastStepS);
     print((scenario + ", region and 1.8e-5 s").c_str(), full, fast);
     EXPECT_NEAR(fast.mean_force_n, full.mean_force_n, pooledScatter(full, fast)) << scenario;
-    if (scenario == "region_hp.yaml")
+    if (scenario == "region_hp.yaml") {
       EXPECT_LT((fast.mean_sensor_end_m - full.mean_sensor_end_m).norm(), std::max(0.010, full.sensor_end_spread_m));
+    }
   }
 }
 
