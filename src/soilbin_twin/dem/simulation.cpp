@@ -136,23 +136,44 @@ void Simulation::Impl::prepare() {
   prepared = true;
 }
 
+std::string Simulation::Impl::describePartner(const Flag& f) const {
+  using namespace engine;
+  const int p = f.partner;
+  switch (f.partner_kind) {
+    case kPartnerSphere:
+      return "particle id " + std::to_string(id[p]) + " (" + materials.material(mat[p]).name + ", radius " + fmt(r[p]) +
+             " m" + (body[p] >= 0 ? ", element of clump " + std::to_string(body[p]) : std::string()) + ") at " +
+             fmtVec(x[p]) + " m";
+    case kPartnerPlane:
+      return "wall plane " + std::to_string(p) + " (" + materials.material(planes[p].material).name + ")";
+    case kPartnerMesh:
+      return "mesh " + std::to_string(p) + " (" + materials.material(meshes[p].material).name + ", " +
+             std::to_string(meshes[p].mesh.triangleCount()) + " triangles) at " + fmtVec(meshes[p].kin.position) + " m";
+    default:
+      return "its neighbour";
+  }
+}
+
 void Simulation::Impl::checkFlags(const char* phase, std::vector<Flag>& raised) {
   Flag worst;
   for (auto& fl : raised) {
-    if (fl.reason != kNone) worst.set(fl.index, fl.reason, fl.value);
+    if (fl.reason != kNone) worst.set(fl.index, fl.reason, fl.value, fl.partner_kind, fl.partner);
     fl = Flag{};
   }
   if (worst.reason == kNone) return;
   const int i = worst.index;
   std::string why;
   switch (worst.reason) {
-    case kOverlap: why = "overlap " + fmt(worst.value) + " m exceeds max_overlap_fraction = " + fmt(cfg.max_overlap_fraction) + " of the radius (time step too large or particles pushed together)"; break;
+    case kOverlap:
+      why = "overlap " + fmt(worst.value) + " m with " + describePartner(worst) + " exceeds max_overlap_fraction = " +
+            fmt(cfg.max_overlap_fraction) + " of the radius (time step too large or particles pushed together)";
+      break;
     case kNonFinite: why = "non-finite position or velocity"; break;
     case kSpeed: why = "speed " + fmt(worst.value) + " m/s exceeds max_speed_mps = " + fmt(cfg.max_speed_mps); break;
     case kGeoOverflow: why = "touches more than " + std::to_string(kGeoSlots) + " wall/mesh features at once"; break;
   }
   const std::string msg = "DEM blow-up at step " + std::to_string(steps) + ", t = " + fmt(time) + " s (" + phase +
-                          "): particle id " + std::to_string(id[i]) + " (radius " + fmt(r[i]) + " m" +
+                          "): particle id " + std::to_string(id[i]) + " (" + materials.material(mat[i]).name + ", radius " + fmt(r[i]) + " m" +
                           (body[i] >= 0 ? ", element of clump " + std::to_string(body[i]) : std::string()) + ") at " +
                           fmtVec(x[i]) + " m, velocity " + fmtVec(v[i]) + " m/s: " + why;
   throw BlowUpError(msg, id[i], x[i], v[i], time, steps, why);

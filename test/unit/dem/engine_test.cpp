@@ -255,6 +255,25 @@ TEST(BlowUp, ExcessiveOverlapStopsRun) {
     FAIL();
   } catch (const BlowUpError& e) {
     EXPECT_NE(e.reason.find("overlap"), std::string::npos) << e.what();
+    // the other side of the contact is named: the wall plane and its material
+    EXPECT_NE(e.reason.find("with wall plane 0 (wall_and_tools)"), std::string::npos) << e.what();
+  }
+}
+
+TEST(BlowUp, ExcessiveOverlapNamesThePartnerSphere) {
+  SimulationConfig cfg = noGravity(9e-6);
+  Simulation sim(paperTable(), cfg);
+  sim.addSphere(Eigen::Vector3d(0, 0, 0), 0.007, 0, Eigen::Vector3d(30, 0, 0));
+  const int other = sim.addSphere(Eigen::Vector3d(0.0141, 0, 0), 0.006, 0, Eigen::Vector3d(-30, 0, 0));
+  try {
+    sim.step(2000);
+    FAIL();
+  } catch (const BlowUpError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("particle id 0 (sandy_soil, radius 0.007 m)"), std::string::npos) << what;
+    EXPECT_NE(e.reason.find("with particle id " + std::to_string(other) + " (sandy_soil, radius 0.006 m)"),
+              std::string::npos)
+        << what;
   }
 }
 

@@ -147,12 +147,17 @@ struct GeoScratch {
 // Blow-up reasons, lowest storage index wins.
 enum Reason : int { kNone = 0, kOverlap, kNonFinite, kSpeed, kGeoOverflow };
 
+// What the flagged sphere touched when its overlap was too deep (Flag::partner_kind).
+enum Partner : int { kNoPartner = 0, kPartnerSphere, kPartnerPlane, kPartnerMesh };
+
 struct Flag {
   int index = std::numeric_limits<int>::max();
   int reason = kNone;
   double value = 0.0;
-  void set(int i, int r, double v) {
-    if (i < index) { index = i; reason = r; value = v; }
+  int partner_kind = kNoPartner;  // Partner
+  int partner = -1;               // storage index of the sphere, plane or mesh
+  void set(int i, int r, double v, int kind = kNoPartner, int other = -1) {
+    if (i < index) { index = i; reason = r; value = v; partner_kind = kind; partner = other; }
   }
 };
 
@@ -355,6 +360,7 @@ struct Simulation::Impl {
   void prepare();
   void oneStep();
   void checkFlags(const char* phase, std::vector<Flag>& raised);
+  std::string describePartner(const Flag& f) const;  // the other side of a flagged contact
 
   // ---- engine/geometry_contacts.cpp: wall and mesh contacts ----------------------------
   void updateMeshes();

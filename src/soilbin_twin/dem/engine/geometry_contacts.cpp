@@ -187,14 +187,15 @@ int64_t Simulation::Impl::geometryOf(int i, Flag& fl, std::vector<GeoRecord>& re
       wgeo.setZero();
     } else {
       const auto& me = meshes[c.mesh];
-      if (!(dist > 1e-12 * ri)) { fl.set(i, kOverlap, ri); continue; }
+      if (!(dist > 1e-12 * ri)) { fl.set(i, kOverlap, ri, kPartnerMesh, c.mesh); continue; }
       g.n = dvec / dist;
       g.delta = ri - dist;
       gmat = me.material;
       wgeo = me.kin.angular_velocity;
       vgeo = me.kin.velocity + wgeo.cross(c.c - me.kin.position);
     }
-    if (g.delta > cfg.max_overlap_fraction * ri) fl.set(i, kOverlap, g.delta);
+    if (g.delta > cfg.max_overlap_fraction * ri)
+      fl.set(i, kOverlap, g.delta, c.type == 3 ? kPartnerPlane : kPartnerMesh, c.type == 3 ? c.tri : c.mesh);
     const Eigen::Vector3d ai = c.c - xi;
     g.r_star = ri;
     g.m_star = m[i];

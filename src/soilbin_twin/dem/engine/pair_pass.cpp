@@ -118,7 +118,7 @@ bool Simulation::Impl::pairPhase(int64_t& touching, int64_t& geo_count, double* 
         detail::SpherePair<detail::ScalarLanes> sp;
         detail::spherePair<detail::ScalarLanes>(detail::lanes(d), d2, ri, r[j], detail::lanes(vi), detail::lanes(wi),
                                                 detail::lanes(v[j]), detail::lanes(w[j]), maxov, sp);
-        if (sp.too_deep) fl.set(i, kOverlap, sp.delta);
+        if (sp.too_deep) fl.set(i, kOverlap, sp.delta, kPartnerSphere, j);
         ContactGeometry g;
         g.delta = sp.delta;
         g.n = detail::eigen(sp.n);
@@ -313,7 +313,7 @@ void Simulation::Impl::pairBlockSimdT(int b, int e, int tid, Acc* A, Flag& fl, s
           h[0] = out[detail::kO0 * S + c]; h[1] = out[detail::kO1 * S + c];
           h[2] = out[detail::kO2 * S + c]; h[3] = out[detail::kO3 * S + c];
           const double delta = out[detail::kDelta * S + c], fs = out[detail::kFs * S + c];
-          if (out[detail::kOverlapFlag * S + c] != 0.0) fl.set(i, kOverlap, delta);
+          if (out[detail::kOverlapFlag * S + c] != 0.0) fl.set(i, kOverlap, delta, kPartnerSphere, j);
           const Eigen::Vector3d F(out[detail::kFx * S + c], out[detail::kFy * S + c], out[detail::kFz * S + c]);
           const Eigen::Vector3d tI(out[detail::kTix * S + c], out[detail::kTiy * S + c], out[detail::kTiz * S + c]);
           const Eigen::Vector3d tJ(out[detail::kTjx * S + c], out[detail::kTjy * S + c], out[detail::kTjz * S + c]);
