@@ -165,6 +165,13 @@ int fuse(const std::string& bag, const std::string& config_path, const std::stri
   return 0;
 }
 
+/// OUT.yaml -> OUT.blowup.yaml: where a replay that blew up leaves its rows.
+std::string partialRecordPath(const std::string& out) {
+  const std::string ext = ".yaml";
+  const bool has_ext = out.size() > ext.size() && out.compare(out.size() - ext.size(), ext.size(), ext) == 0;
+  return (has_ext ? out.substr(0, out.size() - ext.size()) : out) + ".blowup.yaml";
+}
+
 int twinCommand(const std::string& bag, const std::string& scenario, const std::string& out) {
   namespace tw = soilbin_twin::twin;
   const auto config = tw::TwinConfig::loadFile(scenario);
@@ -172,10 +179,20 @@ int twinCommand(const std::string& bag, const std::string& scenario, const std::
   std::fprintf(stderr, "soilbin twin: %s with %s (bed cache %s)\n", bag.c_str(), scenario.c_str(),
                config.bed_cache_dir.c_str());
   tw::TwinProgress last;
-  const auto run = tw::replayPass(config, rec, [&last](const tw::TwinProgress& p) {
+  const auto print = [&last](const tw::TwinProgress& p) {
     std::fprintf(stderr, "  %s\n", tw::describe(p).c_str());
     last = p;
-  });
+  };
+  TruthRun run;
+  try {
+    run = tw::replayPass(config, rec, print);
+  } catch (const tw::ReplayBlowUp& e) {
+    // keep what was simulated: the rows up to the blow-up, beside OUT
+    const std::string partial = partialRecordPath(out);
+    e.partial.save(partial);
+    throw std::runtime_error(std::string(e.what()) + "\n  the run record up to the blow-up (" +
+                             std::to_string(e.partial.x().size()) + " rows): " + partial);
+  }
   run.save(out);
   // the cost of the run (bench/paper reads this line)
   const double wall = std::max(1e-9, last.replay_wall_s);

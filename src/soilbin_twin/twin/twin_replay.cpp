@@ -547,11 +547,18 @@ core::TruthRun replayPass(const TwinConfig& config, const core::PassRecord& meas
   TwinReplay r(config, measured, dem::loadSceneConfig(config.scene_file), model);
   r.prepare();
   double next = wallNow() + progress_period_s;
-  while (r.advance()) {
-    if (progress && wallNow() >= next) {
-      progress(r.progress());
-      next = wallNow() + progress_period_s;
+  try {
+    while (r.advance()) {
+      if (progress && wallNow() >= next) {
+        progress(r.progress());
+        next = wallNow() + progress_period_s;
+      }
     }
+  } catch (const dem::BlowUpError& e) {
+    core::TruthRun partial = r.record();
+    partial.metadata["blow_up_time_s"] = e.time_s;
+    partial.metadata["blow_up_step"] = static_cast<double>(e.step);
+    throw ReplayBlowUp(e, std::move(partial));
   }
   if (progress) progress(r.progress());
   return r.record();

@@ -138,8 +138,17 @@ struct PassCrossing {
 };
 PassCrossing passCrossing(const TwinConfig& config, const dem::SceneConfig& scene, const core::PassRecord& measured);
 
+/// A replay that stopped at the DEM's blow-up guard, with the run record up to that step
+/// (metadata blow_up_time_s, blow_up_step), so that what was simulated is not lost.
+class ReplayBlowUp : public dem::BlowUpError {
+ public:
+  ReplayBlowUp(const dem::BlowUpError& e, core::TruthRun partial_record)
+      : dem::BlowUpError(e), partial(std::move(partial_record)) {}
+  core::TruthRun partial;
+};
+
 /// Whole replay from the command line or a test: progress printed through `progress`
-/// (may be empty) every `progress_period_s` of wall time.
+/// (may be empty) every `progress_period_s` of wall time. A blow-up throws ReplayBlowUp.
 core::TruthRun replayPass(const TwinConfig& config, const core::PassRecord& measured,
                           const std::function<void(const TwinProgress&)>& progress = {},
                           double progress_period_s = 5.0, const TwinModel& model = {});
