@@ -18,15 +18,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-/// The materials file a scene reads (dem.materials_file, relative to the scene), or "".
-std::string materialsFileOf(const std::string& scene) {
-  const YAML::Node root = YAML::LoadFile(scene);
-  const YAML::Node f = root["dem"]["materials_file"];
-  if (!f) return "";
-  const fs::path p(f.as<std::string>());
-  return (p.is_absolute() ? p : fs::path(scene).parent_path() / p).lexically_normal().string();
-}
-
 int collectLibrary(struct dl_phdr_info* info, size_t, void* data) {
   const std::string name = info->dlpi_name ? info->dlpi_name : "";
   if (name.find("libsoilbin_") != std::string::npos) static_cast<std::vector<std::string>*>(data)->push_back(name);
@@ -53,12 +44,7 @@ EvaluationInputs EvaluationInputs::of(const PassSetConfig& set, const std::vecto
   add("pass set", set.source);
   for (const auto* t : {&set.hp, &set.sweep, &set.vp}) {
     if (!*t) continue;
-    const TwinConfig& c = **t;
-    add(c.tool + " scenario", c.source);
-    add(c.tool + " scene", c.scene_file);
-    const std::string materials = materialsFileOf(c.scene_file);
-    if (!materials.empty()) add(c.tool + " materials", materials);
-    for (const auto& m : c.toolMeshFiles()) add(c.tool + " mesh", m);
+    for (const auto& [what, file] : (**t).inputFiles()) add((**t).tool + " " + what, file);
   }
   add("comparison config", compare_file);
   in.parts.emplace_back("engine (this program and its soilbin libraries)", engineDigest());

@@ -3,8 +3,9 @@
 /// \file
 /// A self-contained LIGGGHTS-PUBLIC 3.8 job folder for a DEM scene of ours (issue #16): the
 /// deck `in.scene` (box and walls, materials, contact model, deposition and settling of the
-/// bed, the tool meshes with their motion, the tool force and a particle dump) and the tool
-/// STL files. LIGGGHTS is GPL: it is only ever run as a separate process
+/// bed, the tool meshes with their motion, the tool force and a particle dump), the tool
+/// STL files, a SLURM batch script `job.slurm` that runs the deck on a cluster as the local
+/// run does (liggghts_run.h) and a `README.txt` on what to copy there and back. LIGGGHTS is GPL: it is only ever run as a separate process
 /// (liggghts_run.h); nothing here links or copies it.
 ///
 /// The mapping of our settings onto LIGGGHTS keywords is listed in docs/LIGGGHTS.md and in
@@ -75,6 +76,13 @@ struct LiggghtsJob {
   double dump_period_s = 0.01;     ///< particle dump period in the tool phase [s]; 0: none
   bool place_sensor = false;       ///< the twin's place_sensor: refused (no multisphere sensor)
   std::string source;              ///< who asked (twin config file), for messages; may be empty
+  /// Job name of job.slurm (`--job-name`): letters, digits, '_', '-' and '.' are kept, others
+  /// become '_'. Empty: the stem of `source` (of the scene file without one).
+  std::string name;
+  std::string pass_source;         ///< the measured pass it replays (bag), for README.txt; may be empty
+  int ranks = 1;                   ///< MPI ranks of job.slurm (`--ntasks`), >= 1
+  /// Time limit of job.slurm (`--time`) [s]; 0: liggghtsDefaultWallTime() of the deck.
+  int64_t wall_time_s = 0;
 };
 
 /// One row of the mapping (mapping.txt, docs/LIGGGHTS.md).
@@ -96,13 +104,39 @@ struct LiggghtsDeck {
   int particle_count = 0;
   int64_t tool_steps = 0;
   int force_every_steps = 0;                  ///< force row period in steps
+  int64_t deposition_max_steps = 0;           ///< deposition and the longest settling the deck allows
+  int64_t wall_time_s = 0;                    ///< job.slurm's time limit [s]
   double characteristic_velocity_mps = 0.0;   ///< LIGGGHTS hooke's V (see mapping)
   std::vector<double> youngs_modulus_pa;      ///< youngsModulus of each atom type (geometry: derived)
   static constexpr const char* kInput = "in.scene";
   static constexpr const char* kForceFile = "force_tool.txt";
   static constexpr const char* kDumpFile = "dump_particles.txt";
   static constexpr const char* kLogFile = "log.liggghts";
+  static constexpr const char* kScreenFile = "screen.txt";  ///< LIGGGHTS' screen output
+  static constexpr const char* kSlurmScript = "job.slurm";
+  static constexpr const char* kReadme = "README.txt";
+  static constexpr const char* kDoneLine = "soilbin done";  ///< the deck's last print: the run finished
+
+  /// Expected rows of the force file of a finished run.
+  int64_t forceRows() const { return force_every_steps > 0 ? tool_steps / force_every_steps : 0; }
+  /// Whether LIGGGHTS reads `file` (the deck and the tool meshes; not the batch files or mapping.txt).
+  static bool isLiggghtsInput(const std::string& file);
 };
+
+/// The arguments of every LIGGGHTS run of a job folder, local (runLiggghts) or in job.slurm:
+/// `-in in.scene -log log.liggghts -echo none`.
+std::string liggghtsArguments();
+
+/// `HH:MM:SS` as seconds: hours of one or more digits, minutes and seconds of two digits
+/// (00-59), more than 00:00:00. Throws core::ConfigError naming the value and this form.
+int64_t parseWallTime(const std::string& text);
+/// Seconds as `HH:MM:SS` (hours of two digits or more).
+std::string formatWallTime(int64_t seconds);
+
+/// The time limit job.slurm gets when the job names none [s]: twice the time of the deck's
+/// particle-steps (particle_count x (deposition_max_steps + tool_steps)) at 0.5 M
+/// particle-steps per second per rank, in whole minutes, at least 10 minutes.
+int64_t liggghtsDefaultWallTime(const LiggghtsDeck& deck, int ranks);
 
 /// Builds the deck. Throws LiggghtsRefusal for a setting with no counterpart and
 /// core::ConfigError for a job that cannot be written (no measured tool, bad name or motion).

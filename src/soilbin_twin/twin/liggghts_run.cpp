@@ -60,7 +60,7 @@ LiggghtsRunResult runLiggghts(const std::string& job_dir, int ranks) {
   const std::string liggghts = findOnPath("liggghts");
   if (liggghts.empty())
     throw LiggghtsRunError(job_dir + ": 'liggghts' is not on PATH (Debian package liggghts, scripts/install_deps.sh)");
-  std::string cmd = quoted(liggghts) + " -in " + LiggghtsDeck::kInput + " -log " + LiggghtsDeck::kLogFile + " -echo none";
+  std::string cmd = quoted(liggghts) + " " + liggghtsArguments();
   if (ranks > 1) {
     const std::string mpirun = findOnPath("mpirun");
     if (mpirun.empty())
@@ -69,12 +69,12 @@ LiggghtsRunResult runLiggghts(const std::string& job_dir, int ranks) {
   }
   LiggghtsRunResult r;
   r.log_path = (fs::path(job_dir) / LiggghtsDeck::kLogFile).string();
-  r.screen_path = (fs::path(job_dir) / "screen.txt").string();
+  r.screen_path = (fs::path(job_dir) / LiggghtsDeck::kScreenFile).string();
   const fs::path force = fs::path(job_dir) / LiggghtsDeck::kForceFile;
   std::error_code ec;
   fs::remove(force, ec);  // a stale file must not pass for this run's output
   const auto t0 = std::chrono::steady_clock::now();
-  const int status = std::system(("cd " + quoted(job_dir) + " && " + cmd + " > screen.txt 2>&1 < /dev/null").c_str());
+  const int status = std::system(("cd " + quoted(job_dir) + " && " + cmd + " > " + LiggghtsDeck::kScreenFile + " 2>&1 < /dev/null").c_str());
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::string err = errorLine(r.screen_path);
   if (err.empty()) err = errorLine(r.log_path);
@@ -86,6 +86,36 @@ LiggghtsRunResult runLiggghts(const std::string& job_dir, int ranks) {
     throw LiggghtsRunError(job_dir + ": LIGGGHTS wrote no " + std::string(LiggghtsDeck::kForceFile) + "; last line of the log: " +
                            lastLine(r.log_path));
   return r;
+}
+
+std::vector<LiggghtsForceRow> readFinishedLiggghtsRun(const std::string& job_dir, int64_t expected_rows) {
+  const fs::path dir(job_dir), log = dir / LiggghtsDeck::kLogFile, force = dir / LiggghtsDeck::kForceFile;
+  const std::string log_line = fs::is_regular_file(log) ? "last line of " + log.string() + ": '" + lastLine(log.string()) + "'"
+                                                        : "no " + std::string(LiggghtsDeck::kLogFile) + " there either";
+  if (!fs::is_directory(dir)) throw LiggghtsRunError(job_dir + ": no such job folder");
+  if (!fs::is_regular_file(force))
+    throw LiggghtsRunError(job_dir + ": no " + std::string(LiggghtsDeck::kForceFile) +
+                           " (LIGGGHTS has not run in this folder, or the file was not copied back); " + log_line);
+  std::string err = errorLine((dir / LiggghtsDeck::kScreenFile).string());
+  if (err.empty()) err = errorLine(log.string());
+  if (!err.empty()) throw LiggghtsRunError(job_dir + ": LIGGGHTS failed: " + err + " (log " + log.string() + ")");
+  if (!fs::is_regular_file(log))
+    throw LiggghtsRunError(job_dir + ": no " + std::string(LiggghtsDeck::kLogFile) + " (copy it back with " +
+                           LiggghtsDeck::kForceFile + ": it shows that the run finished)");
+  bool done = false;
+  {
+    std::ifstream in(log);
+    std::string line;
+    while (!done && std::getline(in, line)) done = line == LiggghtsDeck::kDoneLine;
+  }
+  if (!done)
+    throw LiggghtsRunError(job_dir + ": the run did not finish: " + log.string() + " has no line '" + LiggghtsDeck::kDoneLine +
+                           "' (stopped at the time limit, or copied back while it ran?); " + log_line);
+  auto rows = readLiggghtsForce(force.string());
+  if (static_cast<int64_t>(rows.size()) != expected_rows)
+    throw LiggghtsRunError(force.string() + ": " + std::to_string(rows.size()) + " rows, the deck writes " +
+                           std::to_string(expected_rows) + " (copied back before the run had finished?); " + log_line);
+  return rows;
 }
 
 std::vector<LiggghtsForceRow> readLiggghtsForce(const std::string& path) {

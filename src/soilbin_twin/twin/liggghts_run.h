@@ -45,6 +45,13 @@ struct LiggghtsForceRow {
 /// Reads the deck's force file. Throws LiggghtsRunError naming the file and the line.
 std::vector<LiggghtsForceRow> readLiggghtsForce(const std::string& path);
 
+/// The force rows of a finished run in `job_dir` (run here or elsewhere and copied back):
+/// throws LiggghtsRunError naming the job folder and the missing or incomplete file, with
+/// the last line of LIGGGHTS' log, when the force file or the log is missing, LIGGGHTS
+/// reported an ERROR, the log lacks the deck's last line (LiggghtsDeck::kDoneLine) or the
+/// force file has other than `expected_rows` rows (LiggghtsDeck::forceRows()).
+std::vector<LiggghtsForceRow> readFinishedLiggghtsRun(const std::string& job_dir, int64_t expected_rows);
+
 /// The rows as CSV: `t_s,x_ref_m,fx_n,fy_n,fz_n`.
 std::string liggghtsForceCsv(const std::vector<LiggghtsForceRow>& rows);
 

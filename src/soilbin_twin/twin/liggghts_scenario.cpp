@@ -3,7 +3,10 @@
 
 #include <cctype>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
+#include "soilbin_twin/twin/liggghts_job_inputs.h"
 #include "soilbin_twin/twin/twin_replay.h"
 
 namespace soilbin_twin::twin {
@@ -14,6 +17,8 @@ LiggghtsJob liggghtsJobForPass(const TwinConfig& config, const core::PassRecord&
   LiggghtsJob job;
   job.scene = dem::loadSceneConfig(config.scene_file);
   job.source = config.source;
+  job.name = std::filesystem::path(config.source).stem().string();
+  job.pass_source = measured.source;
   job.place_sensor = config.tool == "hp" && config.place_sensor;
   const PassCrossing crossing = passCrossing(config, job.scene, measured);
   const double depth_m = config.tool_depth_override_m >= 0 ? config.tool_depth_override_m : measured.passBounds().first.depth_m;
@@ -39,6 +44,86 @@ LiggghtsJob liggghtsJobForPass(const TwinConfig& config, const core::PassRecord&
   job.force_period_s = config.output_period_s;
   job.dump_period_s = 10 * config.output_period_s;
   return job;
+}
+
+namespace {
+namespace fs = std::filesystem;
+
+/// What LIGGGHTS would read otherwise in `dir` than `deck` holds: the first deck or mesh file
+/// that is missing there or differs, as a message; "" when all are the same.
+std::string deckDifference(const LiggghtsDeck& deck, const std::string& dir) {
+  for (const auto& [name, text] : deck.files) {
+    if (!LiggghtsDeck::isLiggghtsInput(name)) continue;
+    const fs::path p = fs::path(dir) / name;
+    std::ifstream in(p);
+    if (!in) return p.string() + " is missing; it is part of the deck these inputs give";
+    std::stringstream s;
+    s << in.rdbuf();
+    if (s.str() != text)
+      return p.string() + " differs from the deck these inputs give (edited after it was written, or written by another "
+                          "soilbin version)";
+  }
+  return "";
+}
+
+std::string lines(const std::vector<std::string>& items) {
+  std::string out;
+  for (const auto& i : items) out += "\n  " + i;
+  return out;
+}
+
+}  // namespace
+
+LiggghtsDeck writeLiggghtsScenarioJob(const TwinConfig& config, const core::PassRecord& measured, const std::string& dir,
+                                      int ranks, int64_t wall_time_s) {
+  LiggghtsJob job = liggghtsJobForPass(config, measured);
+  job.ranks = ranks;
+  job.wall_time_s = wall_time_s;
+  const LiggghtsDeck deck = makeLiggghtsDeck(job);
+  const LiggghtsJobInputs inputs = LiggghtsJobInputs::of(config, measured);
+  // the outputs of an earlier run stay only beside the deck they came from
+  const fs::path manifest = fs::path(dir) / LiggghtsJobInputs::kFile;
+  if (fs::exists(fs::path(dir) / LiggghtsDeck::kForceFile) || fs::exists(fs::path(dir) / LiggghtsDeck::kLogFile)) {
+    std::vector<std::string> why;
+    if (fs::exists(manifest)) why = inputs.differencesFrom(LiggghtsJobInputs::load(manifest.string()));
+    const std::string d = deckDifference(deck, dir);
+    if (!d.empty()) why.push_back(d);
+    if (!why.empty())
+      throw LiggghtsJobMismatch(dir + " holds the outputs of a run of another job (" + LiggghtsDeck::kForceFile + ", " +
+                                LiggghtsDeck::kLogFile + "); this job is not written over them (choose another --job-dir, or "
+                                "remove them):" + lines(why));
+  }
+  writeLiggghtsDeck(deck, dir);
+  inputs.save(manifest.string());
+  return deck;
+}
+
+LiggghtsCollected collectLiggghtsJob(const TwinConfig& config, const core::PassRecord& measured, const std::string& dir) {
+  if (!fs::is_directory(dir)) throw LiggghtsRunError(dir + ": no such job folder");
+  const std::string manifest = (fs::path(dir) / LiggghtsJobInputs::kFile).string();
+  const LiggghtsJobInputs inputs = LiggghtsJobInputs::of(config, measured);
+  LiggghtsJobInputs written;
+  try {
+    written = LiggghtsJobInputs::load(manifest);
+  } catch (const std::runtime_error& e) {
+    throw LiggghtsJobMismatch(std::string(e.what()) + "; nothing is collected");
+  }
+  const auto differ = inputs.differencesFrom(written);
+  if (!differ.empty())
+    throw LiggghtsJobMismatch(manifest + ": the job folder was written for other inputs than " + config.source + " and " +
+                              measured.source + "; nothing is collected:" + lines(differ));
+  const LiggghtsDeck deck = makeLiggghtsDeck(liggghtsJobForPass(config, measured));
+  const std::string d = deckDifference(deck, dir);
+  if (!d.empty()) throw LiggghtsJobMismatch(d + "; nothing is collected");
+  LiggghtsCollected c;
+  c.rows = readFinishedLiggghtsRun(dir, deck.forceRows());
+  c.record = liggghtsRunRecord(config, measured, deck, c.rows);
+  c.log_path = (fs::path(dir) / LiggghtsDeck::kLogFile).string();
+  c.force_table_path = (fs::path(dir) / "force_tool.csv").string();
+  std::ofstream f(c.force_table_path);
+  f << liggghtsForceCsv(c.rows);
+  if (!f) throw std::runtime_error(c.force_table_path + ": cannot write the force table");
+  return c;
 }
 
 core::TruthRun liggghtsRunRecord(const TwinConfig& config, const core::PassRecord& measured, const LiggghtsDeck& deck,

@@ -4,8 +4,12 @@
 /// A twin scenario and a measured horizontal pass as a LIGGGHTS job (liggghts_deck.h): the
 /// scenario's scene, its tool meshes at the twin's start (tool_start_box_x_m, the box's y
 /// centre, the pass's depth or tool_depth_override_m below the settled surface), moved by the
-/// measured cart positions over the part of the pass the box replays (passCrossing()).
+/// measured cart positions over the part of the pass the box replays (passCrossing()); its
+/// job folder written with the inputs it came from, and brought back from there, run here or on a
+/// cluster, as a run record.
 
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "soilbin_twin/core/pass_record.h"
@@ -17,8 +21,37 @@
 namespace soilbin_twin::twin {
 
 /// Throws LiggghtsRefusal for what the deck cannot replay (tool: vp, the buried sensor) and
-/// std::runtime_error when the pass does not cross the box.
+/// std::runtime_error when the pass does not cross the box. The job's name is the scenario
+/// file's stem; its batch script runs at 1 rank with the default time limit.
 LiggghtsJob liggghtsJobForPass(const TwinConfig& config, const core::PassRecord& measured);
+
+/// The job folder of the scenario and pass in `dir`: the deck of liggghtsJobForPass() with
+/// job.slurm for `ranks` MPI ranks and `wall_time_s` (0: the default), README.txt, and
+/// LiggghtsJobInputs::kFile. Returns the deck.
+LiggghtsDeck writeLiggghtsScenarioJob(const TwinConfig& config, const core::PassRecord& measured, const std::string& dir,
+                                      int ranks = 1, int64_t wall_time_s = 0);
+
+/// A job folder that was written for other inputs, or whose deck was changed since.
+class LiggghtsJobMismatch : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// A finished job folder as a run record.
+struct LiggghtsCollected {
+  core::TruthRun record;           ///< liggghtsRunRecord() of its force rows
+  std::vector<LiggghtsForceRow> rows;
+  std::string force_table_path;    ///< force_tool.csv, written into the folder (liggghtsForceCsv())
+  std::string log_path;            ///< LIGGGHTS' log there
+};
+
+/// Brings the finished job folder `dir` of the scenario and pass back, wherever it ran (the
+/// local run's one way from outputs to the run record). Checks first, writes nothing until all
+/// pass: throws LiggghtsJobMismatch naming the file when the folder's LiggghtsJobInputs differ
+/// from these inputs (each difference listed) or its deck or meshes differ from the ones these
+/// inputs give, and LiggghtsRunError (readFinishedLiggghtsRun) when an output is missing or
+/// incomplete. Then writes force_tool.csv there; nothing else in the folder is touched.
+LiggghtsCollected collectLiggghtsJob(const TwinConfig& config, const core::PassRecord& measured, const std::string& dir);
 
 /// The force rows of that job's run as a run record in the truth-run format, as
 /// TwinReplay::record() writes one (without the sensor): x_m the cart's bin x (the entry x plus

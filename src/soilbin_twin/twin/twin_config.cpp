@@ -1,12 +1,26 @@
 // SPDX-License-Identifier: MIT
 #include "soilbin_twin/twin/twin_config.h"
 
+#include <yaml-cpp/yaml.h>
+
 #include <filesystem>
 
 #include "soilbin_twin/core/yaml_config.h"
 
 namespace soilbin_twin::twin {
 namespace fs = std::filesystem;
+
+std::vector<std::pair<std::string, std::string>> TwinConfig::inputFiles() const {
+  std::vector<std::pair<std::string, std::string>> files{{"scenario", source}, {"scene", scene_file}};
+  // the materials file the scene reads (dem.materials_file, relative to the scene)
+  const YAML::Node materials = YAML::LoadFile(scene_file)["dem"]["materials_file"];
+  if (materials) {
+    const fs::path p(materials.as<std::string>());
+    files.emplace_back("materials", (p.is_absolute() ? p : fs::path(scene_file).parent_path() / p).lexically_normal().string());
+  }
+  for (const auto& m : toolMeshFiles()) files.emplace_back("mesh", m);
+  return files;
+}
 
 TwinConfig TwinConfig::loadFile(const std::string& path) {
   using core::Range;

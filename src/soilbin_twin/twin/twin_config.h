@@ -2,6 +2,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace soilbin_twin::twin {
@@ -69,6 +70,12 @@ struct TwinConfig {
     files.insert(files.end(), other_meshes.begin(), other_meshes.end());
     return files;
   }
+
+  /// Every file the scenario reads, in a fixed order, as (what, path): "scenario", "scene",
+  /// "materials" (the scene's dem.materials_file, when it names one) and one "mesh" per
+  /// toolMeshFiles() entry. For the digests of twin inputs (evaluation_cache.h,
+  /// liggghts_job_inputs.h).
+  std::vector<std::pair<std::string, std::string>> inputFiles() const;
 
   /// Reads `twin:`; relative paths are taken from the file's folder. Throws
   /// core::ConfigError naming file, key, value and allowed range.

@@ -3,9 +3,13 @@
 // test scene equals its golden files, each mapped keyword holds the value the mapping of
 // docs/LIGGGHTS.md gives, settings with no counterpart are refused naming file, key and value,
 // and (when liggghts and mpirun are installed) the deck runs at 2 ranks and its force reads back.
+// The cluster half (README.md "On a cluster"): the SLURM script key by key, the time limit's
+// form, and a job folder brought back (--collect) as the run record of the direct run, refused
+// for other inputs and named when an output is missing.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -15,6 +19,7 @@
 #include "soilbin_twin/dem/bed_builder.h"
 #include "soilbin_twin/dem/scene_config.h"
 #include "soilbin_twin/twin/liggghts_deck.h"
+#include "soilbin_twin/twin/liggghts_job_inputs.h"
 #include "soilbin_twin/twin/liggghts_run.h"
 #include "soilbin_twin/twin/liggghts_scenario.h"
 #include "twin_test_passes.h"
@@ -431,6 +436,248 @@ TEST(LiggghtsRun, MissingBinaryAndMissingDeckAreNamed) {
     EXPECT_NE(std::string(e.what()).find("bad.txt:2: expected 6 numbers"), std::string::npos) << e.what();
   }
   removeDir(dir);
+}
+
+// ---- the cluster half: job.slurm, README.txt, --collect ----------------------------------
+
+/// The `#SBATCH --key=value` lines of a batch script: key -> value.
+std::map<std::string, std::string> sbatchOptions(const std::string& script) {
+  std::map<std::string, std::string> out;
+  for (const auto& l : lines(script, "#SBATCH --")) {
+    const size_t eq = l.find('=');
+    out[l.substr(10, eq - 10)] = eq == std::string::npos ? "" : l.substr(eq + 1);
+  }
+  return out;
+}
+
+TEST(LiggghtsBatch, SlurmScriptOfTheTinySceneKeyByKey) {
+  LiggghtsJob job = tinyJob();
+  job.name = "tiny tine/1";
+  job.ranks = 3;
+  job.wall_time_s = parseWallTime("01:30:00");
+  const LiggghtsDeck deck = makeLiggghtsDeck(job);
+  ASSERT_EQ(deck.files.count(LiggghtsDeck::kSlurmScript), 1u);
+  const std::string& script = deck.files.at(LiggghtsDeck::kSlurmScript);
+  EXPECT_EQ(script.rfind("#!/bin/bash\n", 0), 0u);
+  const auto o = sbatchOptions(script);
+  EXPECT_EQ(o, (std::map<std::string, std::string>{
+                   {"job-name", "tiny_tine_1"}, {"ntasks", "3"}, {"time", "01:30:00"}, {"output", "slurm-%j.out"}}));
+  // the local run's command line, the program and the launcher overridable from the environment
+  EXPECT_EQ(lines(script, "LIGGGHTS_EXE="), (std::vector<std::string>{"LIGGGHTS_EXE=\"${LIGGGHTS_EXE:-liggghts}\""}));
+  EXPECT_EQ(lines(script, "MPI_LAUNCH="), (std::vector<std::string>{"MPI_LAUNCH=\"${MPI_LAUNCH-srun --ntasks=3}\""}));
+  EXPECT_EQ(liggghtsArguments(), "-in in.scene -log log.liggghts -echo none");
+  EXPECT_EQ(lines(script, "$MPI_LAUNCH"),
+            (std::vector<std::string>{"$MPI_LAUNCH \"$LIGGGHTS_EXE\" -in in.scene -log log.liggghts -echo none > screen.txt 2>&1 < /dev/null"}));
+  EXPECT_EQ(lines(script, "rm "), (std::vector<std::string>{"rm -f force_tool.txt   # a stale file must not pass for this run's output"}));
+  EXPECT_EQ(lines(script, "cd "), (std::vector<std::string>{"cd \"${SLURM_SUBMIT_DIR:-.}\""}));
+  // the outputs are the deck's own file names
+  EXPECT_NE(deck.files.at("in.scene").find("file force_tool.txt\n"), std::string::npos);
+  EXPECT_NE(deck.files.at("in.scene").find(" dump_particles.txt id type"), std::string::npos);
+  EXPECT_NE(script.find("# files: log.liggghts, screen.txt, force_tool.txt, dump_particles.txt.\n"), std::string::npos) << script;
+  // at 1 rank no launcher, as the local run; bash reads the script
+  job.ranks = 1;
+  job.wall_time_s = 0;
+  job.pass_source = "pass.bag";
+  const LiggghtsDeck one = makeLiggghtsDeck(job);
+  const std::string& s1 = one.files.at(LiggghtsDeck::kSlurmScript);
+  EXPECT_EQ(sbatchOptions(s1).at("ntasks"), "1");
+  EXPECT_EQ(lines(s1, "MPI_LAUNCH="), (std::vector<std::string>{"MPI_LAUNCH=\"${MPI_LAUNCH-}\""}));
+  EXPECT_EQ(sbatchOptions(s1).at("time"), "00:10:00");  // the default's floor: 200 spheres are quick
+  const fs::path dir = freshDir("slurm");
+  writeLiggghtsDeck(one, dir.string());
+  EXPECT_EQ(std::system(("bash -n " + (dir / LiggghtsDeck::kSlurmScript).string()).c_str()), 0);
+  // README.txt: what goes there, what runs, what comes back
+  const std::string& readme = one.files.at(LiggghtsDeck::kReadme);
+  for (const char* want : {"sbatch job.slurm", "force_tool.txt    the tool force (needed)", "log.liggghts      LIGGGHTS' log (needed",
+                           "dump_particles.txt the particles (optional",
+                           "soilbin twin pass.bag --scenario liggghts_deck_test --engine liggghts \\\n         --job-dir THIS_FOLDER --collect --out RUN.yaml",
+                           "soilbin compare pass.bag --twin RUN.yaml"})
+    EXPECT_NE(readme.find(want), std::string::npos) << want << " not in\n" << readme;
+  removeDir(dir);
+}
+
+TEST(LiggghtsBatch, DefaultTimeLimitGrowsWithTheParticleStepsPerRank) {
+  LiggghtsDeck deck;
+  deck.particle_count = 64000;
+  deck.deposition_max_steps = 100000;
+  deck.tool_steps = 1000000;
+  // 2 x 64000 x 1.1e6 / 5e5 per rank = 281 600 s, in whole minutes
+  EXPECT_EQ(liggghtsDefaultWallTime(deck, 1), 281640);
+  EXPECT_EQ(liggghtsDefaultWallTime(deck, 4), 70440);
+  deck.particle_count = 10;
+  EXPECT_EQ(liggghtsDefaultWallTime(deck, 1), 600);
+  EXPECT_EQ(formatWallTime(281640), "78:14:00");
+}
+
+TEST(LiggghtsBatch, BadWallTimeIsRefusedNamingTheValueAndTheForm) {
+  EXPECT_EQ(parseWallTime("01:30:00"), 5400);
+  EXPECT_EQ(parseWallTime("0:00:01"), 1);
+  EXPECT_EQ(parseWallTime("100:00:00"), 360000);
+  EXPECT_EQ(formatWallTime(5400), "01:30:00");
+  EXPECT_EQ(formatWallTime(360000), "100:00:00");
+  for (const std::string bad : {"1:30", "01:60:00", "01:00:60", "00:00:00", "2h", "01:30:00:00", "", "-1:00:00", "01:5:00", " 01:00:00", "1.5:00:00"}) {
+    try {
+      parseWallTime(bad);
+      ADD_FAILURE() << "'" << bad << "' passed";
+    } catch (const core::ConfigError& e) {
+      EXPECT_EQ(std::string(e.what()), "wall time '" + bad + "' is not of the form HH:MM:SS (hours of one or more digits, minutes and "
+                                       "seconds 00-59, more than 00:00:00; e.g. 04:30:00)");
+    }
+  }
+  LiggghtsJob job = tinyJob();
+  job.wall_time_s = -1;
+  EXPECT_THROW(makeLiggghtsDeck(job), core::ConfigError);
+  job.wall_time_s = 0;
+  job.ranks = 0;
+  EXPECT_THROW(makeLiggghtsDeck(job), core::ConfigError);
+}
+
+/// Every file of a folder: name -> content.
+std::map<std::string, std::string> snapshot(const fs::path& dir) {
+  std::map<std::string, std::string> out;
+  for (const auto& e : fs::directory_iterator(dir)) out[e.path().filename().string()] = readFile(e.path());
+  return out;
+}
+
+const char* kHpScenario = "test/data/twin/liggghts/deck_hp.yaml";
+
+/// The message of what `f` throws as E ("" if nothing).
+template <class E, class F>
+std::string thrown(F f) {
+  try {
+    f();
+  } catch (const E& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(LiggghtsCollect, RefusesAFolderWrittenForOtherInputs) {
+  const TwinConfig config = TwinConfig::loadFile(kHpScenario);
+  const core::PassRecord pass = test::horizontalPass("hp", 0.3);
+  const fs::path dir = freshDir("other_inputs");
+  writeLiggghtsScenarioJob(config, pass, dir.string(), 2, parseWallTime("00:20:00"));
+  for (const char* f : {"in.scene", "hp_cone_0.stl", "hp_body_1.stl", "mapping.txt", "job.slurm", "README.txt", "job_inputs.yaml"})
+    EXPECT_TRUE(fs::is_regular_file(dir / f)) << f;
+  EXPECT_EQ(sbatchOptions(readFile(dir / "job.slurm")).at("ntasks"), "2");
+  EXPECT_EQ(sbatchOptions(readFile(dir / "job.slurm")).at("job-name"), "deck_hp");
+  const auto before = snapshot(dir);
+  // another scenario: the same one 20 mm deep instead of 30
+  const fs::path other = dir.parent_path() / "other_hp.yaml";
+  std::ofstream(other) << "twin:\n  scene_file: " << fs::absolute("test/data/twin/liggghts/deck_scene.yaml").string()
+                       << "\n  tool: hp\n  measured_meshes: [" << fs::absolute("config/tools/hp_cone.stl").string()
+                       << "]\n  other_meshes: [" << fs::absolute("config/tools/hp_body.stl").string()
+                       << "]\n  box_start_bin_x_m: 0.1\n  tool_start_box_x_m: 0.02\n  tool_end_margin_m: 0.03\n"
+                          "  tool_depth_override_m: 0.02\n  output_period_s: 0.01\n  place_sensor: false\n";
+  const TwinConfig other_config = TwinConfig::loadFile(other.string());
+  std::string m = thrown<LiggghtsJobMismatch>([&] { collectLiggghtsJob(other_config, pass, dir.string()); });
+  EXPECT_EQ(m.rfind((dir / "job_inputs.yaml").string() + ": the job folder was written for other inputs than " + other.string() +
+                        " and synthetic hp pass; nothing is collected:\n  scenario: written for " + kHpScenario + " (digest ",
+                    0),
+            0u)
+      << m;
+  EXPECT_NE(m.find("), given " + other.string() + " (digest "), std::string::npos) << m;
+  EXPECT_EQ(m.find("scene:"), std::string::npos) << "the scene is the same file: " << m;
+  // another pass of the same scenario
+  m = thrown<LiggghtsJobMismatch>([&] { collectLiggghtsJob(config, test::horizontalPass("hp", 0.32), dir.string()); });
+  EXPECT_NE(m.find("\n  measured pass: written for synthetic hp pass (digest "), std::string::npos) << m;
+  // a deck edited after it was written
+  std::ofstream(dir / "in.scene", std::ios::app) << "# edited\n";
+  m = thrown<LiggghtsJobMismatch>([&] { collectLiggghtsJob(config, pass, dir.string()); });
+  EXPECT_EQ(m, (dir / "in.scene").string() + " differs from the deck these inputs give (edited after it was written, or written by "
+                                             "another soilbin version); nothing is collected");
+  std::ofstream(dir / "in.scene") << before.at("in.scene");
+  EXPECT_EQ(snapshot(dir), before) << "a refused collection changed the folder";
+  // another job is not written over a folder with a run's outputs
+  std::ofstream(dir / "log.liggghts") << "LIGGGHTS (Version LIGGGHTS-PUBLIC 3.8.0)\n";
+  m = thrown<LiggghtsJobMismatch>([&] { writeLiggghtsScenarioJob(other_config, pass, dir.string()); });
+  EXPECT_EQ(m.rfind(dir.string() + " holds the outputs of a run of another job (force_tool.txt, log.liggghts)", 0), 0u) << m;
+  EXPECT_NE(m.find("\n  scenario: written for"), std::string::npos) << m;
+  EXPECT_EQ(readFile(dir / "in.scene"), before.at("in.scene"));
+  writeLiggghtsScenarioJob(config, pass, dir.string(), 2, parseWallTime("00:20:00"));  // the same job: fine
+  removeDir(dir);
+  fs::remove(other);
+}
+
+TEST(LiggghtsCollect, MissingOutputNamesTheFolderAndTheFile) {
+  const TwinConfig config = TwinConfig::loadFile(kHpScenario);
+  const core::PassRecord pass = test::horizontalPass("hp", 0.3);
+  const fs::path dir = freshDir("not_run");
+  writeLiggghtsScenarioJob(config, pass, dir.string());
+  const auto before = snapshot(dir);
+  const std::string m = thrown<LiggghtsRunError>([&] { collectLiggghtsJob(config, pass, dir.string()); });
+  EXPECT_EQ(m, dir.string() + ": no force_tool.txt (LIGGGHTS has not run in this folder, or the file was not copied back); "
+                              "no log.liggghts there either");
+  EXPECT_EQ(snapshot(dir), before);
+  EXPECT_EQ(thrown<LiggghtsRunError>([&] { collectLiggghtsJob(config, pass, (dir / "none").string()); }),
+            (dir / "none").string() + ": no such job folder");
+  fs::remove(dir / "job_inputs.yaml");
+  EXPECT_EQ(thrown<LiggghtsJobMismatch>([&] { collectLiggghtsJob(config, pass, dir.string()); }),
+            (dir / "job_inputs.yaml").string() + ": missing (not a job folder written by soilbin twin --engine liggghts?); "
+                                                 "nothing is collected");
+  removeDir(dir);
+}
+
+TEST(LiggghtsCollect, OneRankRunThroughItsBatchScriptCollectsAsTheDirectRun) {
+  if (!haveLiggghts()) {
+    GTEST_SKIP() << "liggghts or mpirun not on PATH (Debian packages liggghts, openmpi-bin: scripts/install_deps.sh)";
+  }
+  const TwinConfig config = TwinConfig::loadFile(kHpScenario);
+  const core::PassRecord pass = test::horizontalPass("hp", 0.3);
+  // the direct run: runLiggghts, then the force file converted as liggghts_scenario.h says
+  const fs::path direct = freshDir("direct");
+  const LiggghtsDeck deck = writeLiggghtsScenarioJob(config, pass, direct.string());
+  const double wall_s = runLiggghts(direct.string(), 1).wall_s;
+  const auto rows = readLiggghtsForce((direct / LiggghtsDeck::kForceFile).string());
+  EXPECT_EQ(static_cast<int64_t>(rows.size()), deck.forceRows());
+  ASSERT_GE(rows.size(), 10u) << "the 0.14 s pass gives a row every 10 ms";
+  const std::string expected = liggghtsRunRecord(config, pass, deck, rows).toYaml();
+  EXPECT_EQ(collectLiggghtsJob(config, pass, direct.string()).record.toYaml(), expected);
+  // the same job folder run by its batch script, as SLURM would (one rank, no launcher)
+  const fs::path batch = freshDir("batch");
+  writeLiggghtsScenarioJob(config, pass, batch.string());
+  const auto t0 = std::chrono::steady_clock::now();
+  ASSERT_EQ(std::system(("cd " + batch.string() + " && env -u SLURM_SUBMIT_DIR -u MPI_LAUNCH -u LIGGGHTS_EXE bash job.slurm > slurm-test.out 2>&1").c_str()), 0)
+      << readFile(batch / "slurm-test.out");
+  std::printf("LIGGGHTS HP scenario at 1 rank: %.1f s direct, %.1f s through job.slurm\n", wall_s,
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  for (const char* f : {"log.liggghts", "screen.txt", "force_tool.txt", "dump_particles.txt"})
+    EXPECT_TRUE(fs::is_regular_file(batch / f)) << f << " not written by job.slurm";
+  const LiggghtsCollected c = collectLiggghtsJob(config, pass, batch.string());
+  EXPECT_EQ(c.record.toYaml(), expected) << "the batch run's record differs from the direct run's";
+  EXPECT_EQ(readFile(c.force_table_path), readFile(direct / "force_tool.csv"));
+  // an incomplete copy is named: the folder, the file, the last line of the log
+  const fs::path copy = freshDir("copy");
+  fs::copy(batch, copy, fs::copy_options::recursive);
+  fs::remove(copy / "force_tool.csv");
+  const std::string log_line = "last line of " + (copy / "log.liggghts").string() + ": '";
+  std::string last;
+  {
+    std::ifstream in(copy / "log.liggghts");
+    for (std::string l; std::getline(in, l);)
+      if (!l.empty()) last = l;
+  }
+  const std::string force = readFile(copy / "force_tool.txt");
+  fs::remove(copy / "force_tool.txt");
+  auto before = snapshot(copy);
+  EXPECT_EQ(thrown<LiggghtsRunError>([&] { collectLiggghtsJob(config, pass, copy.string()); }),
+            copy.string() + ": no force_tool.txt (LIGGGHTS has not run in this folder, or the file was not copied back); " + log_line +
+                last + "'");
+  EXPECT_EQ(snapshot(copy), before);
+  std::ofstream(copy / "force_tool.txt") << force.substr(0, force.rfind('\n', force.size() - 2) + 1);  // the last row cut off
+  before = snapshot(copy);
+  std::string m = thrown<LiggghtsRunError>([&] { collectLiggghtsJob(config, pass, copy.string()); });
+  EXPECT_EQ(m, (copy / "force_tool.txt").string() + ": " + std::to_string(rows.size() - 1) + " rows, the deck writes " +
+                   std::to_string(rows.size()) + " (copied back before the run had finished?); " + log_line + last + "'");
+  std::ofstream(copy / "force_tool.txt") << force;
+  const std::string log = readFile(copy / "log.liggghts");
+  std::ofstream(copy / "log.liggghts") << log.substr(0, log.find(LiggghtsDeck::kDoneLine));  // cut off at the time limit
+  m = thrown<LiggghtsRunError>([&] { collectLiggghtsJob(config, pass, copy.string()); });
+  EXPECT_EQ(m.rfind(copy.string() + ": the run did not finish: " + (copy / "log.liggghts").string() + " has no line 'soilbin done'", 0), 0u) << m;
+  EXPECT_FALSE(fs::exists(copy / "force_tool.csv")) << "a failed collection wrote the force table";
+  removeDir(copy);
+  removeDir(batch);
+  removeDir(direct);
 }
 
 }  // namespace
