@@ -190,33 +190,36 @@ int twinCommand(const std::string& bag, const std::string& scenario, const std::
   return 0;
 }
 
-/// The scenario on LIGGGHTS (docs/LIGGGHTS.md): writes the job folder, runs it with `ranks`
-/// MPI ranks unless `deck_only`, writes the tool force as a CSV table into the job folder and
-/// the run record (truth-run format, as the DEM twin's) to `out`.
+/// The scenario on LIGGGHTS (docs/LIGGGHTS.md, README.md "On a cluster"): writes the job
+/// folder (deck, job.slurm for `ranks` and `wall_time_s`, README.txt, job_inputs.yaml) and runs
+/// it here with `ranks` MPI ranks unless `deck_only`; or, with `collect`, takes a folder that
+/// ran elsewhere. Either way the outputs become the force table in the job folder and the run
+/// record (truth-run format, as the DEM twin's) at `out`, by twin::collectLiggghtsJob().
 int twinLiggghtsCommand(const std::string& bag, const std::string& scenario, const std::string& job_dir, int ranks,
-                        bool deck_only, const std::string& out) {
+                        int64_t wall_time_s, bool deck_only, bool collect, const std::string& out) {
   namespace tw = soilbin_twin::twin;
   const auto config = tw::TwinConfig::loadFile(scenario);
   const PassRecord rec = soilbin_twin::bridge::readPassBag(bag);
-  const auto deck = tw::makeLiggghtsDeck(tw::liggghtsJobForPass(config, rec));
-  tw::writeLiggghtsDeck(deck, job_dir);
-  std::fprintf(stderr, "soilbin twin: LIGGGHTS job %s for %s with %s: %d spheres, %lld tool steps of %.4g s (mapping.txt)\n",
-               job_dir.c_str(), bag.c_str(), scenario.c_str(), deck.particle_count, static_cast<long long>(deck.tool_steps),
-               deck.time_step_s);
-  if (deck_only) {
-    std::printf("job folder: %s (run there: mpirun -np N liggghts -in %s)\n", job_dir.c_str(), tw::LiggghtsDeck::kInput);
-    return 0;
+  double wall_s = -1.0;
+  if (!collect) {
+    const auto deck = tw::writeLiggghtsScenarioJob(config, rec, job_dir, ranks, wall_time_s);
+    std::fprintf(stderr, "soilbin twin: LIGGGHTS job %s for %s with %s: %d spheres, %lld tool steps of %.4g s (mapping.txt)\n",
+                 job_dir.c_str(), bag.c_str(), scenario.c_str(), deck.particle_count, static_cast<long long>(deck.tool_steps),
+                 deck.time_step_s);
+    if (deck_only) {
+      std::printf("job folder: %s (here: mpirun -np N liggghts %s; on a cluster: sbatch %s, %d rank%s, time limit %s; %s)\n",
+                  job_dir.c_str(), tw::liggghtsArguments().c_str(), tw::LiggghtsDeck::kSlurmScript, ranks, ranks == 1 ? "" : "s",
+                  tw::formatWallTime(deck.wall_time_s).c_str(), tw::LiggghtsDeck::kReadme);
+      return 0;
+    }
+    wall_s = tw::runLiggghts(job_dir, ranks).wall_s;
   }
-  const auto run = tw::runLiggghts(job_dir, ranks);
-  const auto rows = tw::readLiggghtsForce(job_dir + "/" + tw::LiggghtsDeck::kForceFile);
-  const std::string csv = job_dir + "/force_tool.csv";
-  std::ofstream f(csv);
-  f << tw::liggghtsForceCsv(rows);
-  if (!f) throw std::runtime_error(csv + ": cannot write the force table");
-  const auto record = tw::liggghtsRunRecord(config, rec, deck, rows);
-  record.save(out);
-  std::printf("run record: %s (%zu rows; force table %s; LIGGGHTS at %d rank%s, %.1f s wall; log %s)\n", out.c_str(),
-              record.x().size(), csv.c_str(), ranks, ranks == 1 ? "" : "s", run.wall_s, run.log_path.c_str());
+  const auto c = tw::collectLiggghtsJob(config, rec, job_dir);
+  c.record.save(out);
+  char how[128];
+  std::snprintf(how, sizeof how, "LIGGGHTS at %d rank%s, %.1f s wall", ranks, ranks == 1 ? "" : "s", wall_s);
+  std::printf("run record: %s (%zu rows; force table %s; %s; log %s)\n", out.c_str(), c.record.x().size(),
+              c.force_table_path.c_str(), collect ? ("collected from " + job_dir).c_str() : how, c.log_path.c_str());
   return 0;
 }
 
@@ -461,12 +464,18 @@ int main(int argc, char** argv) {
   twin_cmd->add_option("--out", twin_out, "run record to write (YAML)");
   std::string twin_engine = "dem", twin_job_dir;
   int twin_ranks = 1;
-  bool twin_deck_only = false;
+  bool twin_deck_only = false, twin_collect = false;
+  std::string twin_wall_time;
   twin_cmd->add_option("--engine", twin_engine, "dem (ours) or liggghts (LIGGGHTS-PUBLIC as a separate process, with --scenario)")
       ->capture_default_str()->check(CLI::IsMember({"dem", "liggghts"}));
   twin_cmd->add_option("--job-dir", twin_job_dir, "LIGGGHTS job folder to write (deck, tool STL, mapping.txt, outputs)");
-  twin_cmd->add_option("--ranks", twin_ranks, "MPI ranks of the LIGGGHTS run (1: no mpirun)")->capture_default_str()->check(CLI::Range(1, 4096));
-  twin_cmd->add_flag("--deck-only", twin_deck_only, "with --engine liggghts: write the job folder, do not run it");
+  auto* ranks_opt = twin_cmd->add_option("--ranks", twin_ranks, "MPI ranks of the LIGGGHTS run and of job.slurm (1: no mpirun)")
+                        ->capture_default_str()->check(CLI::Range(1, 4096));
+  auto* deck_only_opt = twin_cmd->add_flag("--deck-only", twin_deck_only, "with --engine liggghts: write the job folder, do not run it");
+  auto* wall_time_opt = twin_cmd->add_option("--wall-time", twin_wall_time,
+                                             "time limit HH:MM:SS of the job folder's SLURM script (default: from the deck's size)");
+  auto* collect_opt = twin_cmd->add_flag("--collect", twin_collect,
+                                         "with --engine liggghts: read a job folder that ran elsewhere (e.g. sbatch job.slurm) into --out");
   auto* seed_opt = twin_cmd->add_option("--seed", twin_seed, "bed seed, with --set (non-negative integer)")
                        ->needs(set_opt)->check(CLI::NonNegativeNumber);
   twin_cmd->add_option("--effect", twin_effects, "effect NAME:KEY=VALUE[,KEY=VALUE...], with --set; repeatable")->needs(set_opt);
@@ -518,11 +527,24 @@ int main(int argc, char** argv) {
       if (twin_engine == "liggghts") {
         if (twin_scenario.empty()) throw std::runtime_error("twin --engine liggghts: give --scenario TWIN.yaml (pass sets are not mapped yet)");
         if (twin_job_dir.empty()) throw std::runtime_error("twin --engine liggghts: give --job-dir DIR");
+        if (twin_collect && (*deck_only_opt || *ranks_opt || *wall_time_opt))
+          throw std::runtime_error("twin --engine liggghts --collect reads a finished job folder: --deck-only, --ranks and "
+                                   "--wall-time go with writing one");
+        int64_t wall_time_s = 0;
+        if (*wall_time_opt) {
+          try {
+            wall_time_s = soilbin_twin::twin::parseWallTime(twin_wall_time);
+          } catch (const std::exception& e) {
+            throw std::runtime_error(std::string("--wall-time: ") + e.what());
+          }
+        }
         if (!twin_deck_only && twin_out.empty()) throw std::runtime_error("twin --engine liggghts: give --out RUN.yaml (or --deck-only)");
         if (!twin_deck_only) checkOutputFile(twin_out);
-        return twinLiggghtsCommand(twin_bag, twin_scenario, twin_job_dir, twin_ranks, twin_deck_only, twin_out);
+        return twinLiggghtsCommand(twin_bag, twin_scenario, twin_job_dir, twin_ranks, wall_time_s, twin_deck_only, twin_collect,
+                                   twin_out);
       }
-      if (!twin_job_dir.empty() || twin_deck_only) throw std::runtime_error("twin: --job-dir and --deck-only go with --engine liggghts");
+      if (!twin_job_dir.empty() || twin_deck_only || *collect_opt || *wall_time_opt)
+        throw std::runtime_error("twin: --job-dir, --deck-only, --collect and --wall-time go with --engine liggghts");
       if (twin_out.empty()) throw std::runtime_error("twin: --out RUN.yaml is required");
       checkOutputFile(twin_out);
       if (twin_set.empty()) {
