@@ -53,16 +53,15 @@ int Simulation::Impl::pushSphere(const Eigen::Vector3d& p, double rad, int mater
   if (!p.allFinite() || !vel.allFinite() || !om.allFinite()) throw std::invalid_argument("sphere state must be finite");
   if (material < 0 || material >= materials.size()) throw std::invalid_argument("unknown material index " + std::to_string(material));
   x.push_back(p); v.push_back(vel); w.push_back(om); x_build.push_back(p);
-  geo_force.emplace_back(Eigen::Vector3d::Zero()); geo_torque.emplace_back(Eigen::Vector3d::Zero());
   f.emplace_back(Eigen::Vector3d::Zero()); t.emplace_back(Eigen::Vector3d::Zero());
   r.push_back(rad); m.push_back(mass);
   inv_m.push_back(1.0 / mass);
   inv_i.push_back(1.0 / (0.4 * mass * rad * rad));
-  geo_rolling.push_back(0.0); mr.push_back(0.0);
+  mr.push_back(0.0);
   id.push_back(next_id); mat.push_back(material); body.push_back(clump); fresh.push_back(1);
   if (!frozen.empty()) { frozen.push_back(0); woke.push_back(0); }  // active until the next rebuild decides
-  for (int s = 0; s < kGeoSlots; ++s) gkey.push_back(-1);
-  ghist.resize(ghist.size() + kGeoSlots * history_size, 0.0);
+  gslot.push_back(0);  // no geometry slot until the next rebuild (it is due) gives one
+  geo_slots_valid = false;
   idx_of_id.push_back(n() - 1);
   force_rebuild = true;
   prepared = false;
@@ -209,6 +208,7 @@ Simulation::Simulation(MaterialTable materials, SimulationConfig config,
   impl_->effects = std::move(effects);
   impl_->threads = config.threads > 0 ? config.threads : omp_get_max_threads();
   impl_->history_size = contactHistorySize(config.model);
+  impl_->resizeGeometryPool(1);  // slot 0
   impl_->records.resize(impl_->threads);
   impl_->acc.resize(impl_->threads);
   impl_->flags.resize(impl_->threads);
@@ -437,12 +437,11 @@ Simulation::MemoryAccount Simulation::memoryAccount() const {
   MemoryAccount a;
   if (I.n() == 0) return a;
   auto b = [](const auto& v) { return static_cast<double>(v.capacity() * sizeof(v[0])); };
-  a.sphere_arrays = b(I.x) + b(I.v) + b(I.w) + b(I.x_build) + b(I.geo_force) + b(I.geo_torque) + b(I.f) + b(I.t) + b(I.r) +
-                    b(I.m) + b(I.inv_m) + b(I.inv_i) + b(I.geo_rolling) + b(I.mr) + b(I.id) + b(I.mat) + b(I.body) +
-                    b(I.idx_of_id) + b(I.fresh) + b(I.geo_near);
+  a.sphere_arrays = b(I.x) + b(I.v) + b(I.w) + b(I.x_build) + b(I.f) + b(I.t) + b(I.r) + b(I.m) + b(I.inv_m) +
+                    b(I.inv_i) + b(I.mr) + b(I.id) + b(I.mat) + b(I.body) + b(I.idx_of_id) + b(I.fresh) + b(I.gslot);
   for (const auto& q : I.acc) a.thread_accumulators += b(q);
   a.pair_history = b(I.hist) + b(I.touched);
-  a.geometry_history = b(I.gkey) + b(I.ghist);
+  a.geometry_history = b(I.gkey) + b(I.ghist) + b(I.geo_force) + b(I.geo_torque) + b(I.geo_rolling);
   a.neighbour_list = b(I.nb_i) + b(I.nb_j) + b(I.nb_start) + b(I.e_rstar) + b(I.e_ct) + b(I.e_pair) + b(I.geo_start) +
                      b(I.geo_tri);
   for (const auto& c : I.chunks) a.other += static_cast<double>(c.bytes());

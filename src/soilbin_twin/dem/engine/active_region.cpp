@@ -105,7 +105,7 @@ void Simulation::Impl::updateFrozen(bool merge, const std::vector<int32_t>& old_
     if (next[i] && !frozen[i]) {
       v[i].setZero();
       w[i].setZero();
-      geo_force[i].setZero(); geo_torque[i].setZero(); geo_rolling[i] = 0.0;
+      if (const int32_t s = gslot[i]) { geo_force[s].setZero(); geo_torque[s].setZero(); geo_rolling[s] = 0.0; }
       if (!region_fresh) ++stats.spheres_refrozen;
     }
     stats.spheres_woken += woke[i];

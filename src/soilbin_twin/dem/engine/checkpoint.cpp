@@ -3,6 +3,7 @@
 // list) in a versioned binary file, written and read back bit for bit.
 #include "soilbin_twin/dem/engine/engine_state.h"
 
+#include <algorithm>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -52,7 +53,18 @@ void Simulation::saveCheckpoint(const std::string& path, uint64_t key) const {
   put(o, lv);
   putVec(o, I.x); putVec(o, I.v); putVec(o, I.w); putVec(o, I.x_build); putVec(o, I.r); putVec(o, I.m);
   putVec(o, I.inv_m); putVec(o, I.inv_i); putVec(o, I.id); putVec(o, I.mat); putVec(o, I.body); putVec(o, I.fresh);
-  putVec(o, I.gkey); putVec(o, I.ghist);
+  {  // the geometry slots per sphere, kGeoSlots keys and histories each (the pool unpacked)
+    const size_t N = I.x.size(), hs = static_cast<size_t>(I.history_size);
+    std::vector<int64_t> key(N * kGeoSlots, -1);
+    std::vector<double> hist(N * kGeoSlots * hs, 0.0);
+    for (size_t i = 0; i < N; ++i) {
+      const size_t s = static_cast<size_t>(I.gslot[i]);
+      if (s == 0) continue;
+      std::copy_n(&I.gkey[s * kGeoSlots], kGeoSlots, &key[i * kGeoSlots]);
+      std::copy_n(&I.ghist[s * kGeoSlots * hs], kGeoSlots * hs, &hist[i * kGeoSlots * hs]);
+    }
+    putVec(o, key); putVec(o, hist);
+  }
   uint64_t nc = I.clumps.size();
   put(o, nc);
   for (const auto& c : I.clumps) {
@@ -97,7 +109,9 @@ void Simulation::loadCheckpoint(const std::string& path, uint64_t key) {
   get(in, lv);
   getVec(in, I.x); getVec(in, I.v); getVec(in, I.w); getVec(in, I.x_build); getVec(in, I.r); getVec(in, I.m);
   getVec(in, I.inv_m); getVec(in, I.inv_i); getVec(in, I.id); getVec(in, I.mat); getVec(in, I.body); getVec(in, I.fresh);
-  getVec(in, I.gkey); getVec(in, I.ghist);
+  std::vector<int64_t> gkey;  // the geometry slots per sphere (packed into the pool below)
+  std::vector<double> ghist;
+  getVec(in, gkey); getVec(in, ghist);
   for (int mi : I.mat)
     if (mi < 0 || mi >= I.materials.size()) throw std::runtime_error(path + ": checkpoint refers to material " + std::to_string(mi) + " not in the table");
   uint64_t nc = 0;
@@ -120,11 +134,24 @@ void Simulation::loadCheckpoint(const std::string& path, uint64_t key) {
   in.read(magic, 8);
   if (!in || std::memcmp(magic, "SBDEMEND", 8) != 0) throw std::runtime_error(path + ": checkpoint truncated or corrupt");
   const size_t N = I.x.size();
-  if (I.v.size() != N || I.r.size() != N || I.id.size() != N || I.gkey.size() != N * kGeoSlots)
+  const size_t hs = static_cast<size_t>(I.history_size);
+  if (I.v.size() != N || I.r.size() != N || I.id.size() != N || gkey.size() != N * kGeoSlots || ghist.size() != N * kGeoSlots * hs)
     throw std::runtime_error(path + ": checkpoint arrays have inconsistent sizes");
-  I.geo_force.assign(N, Eigen::Vector3d::Zero()); I.geo_torque.assign(N, Eigen::Vector3d::Zero());
+  // a pool slot for each sphere with geometry history (the next pair pass or rebuild
+  // gives the spheres near geometry theirs)
+  I.gslot.assign(N, 0);
+  int32_t slots = 1;
+  for (size_t i = 0; i < N; ++i)
+    if (gkey[i * kGeoSlots] != -1) I.gslot[i] = slots++;
+  I.resizeGeometryPool(slots);
+  for (size_t i = 0; i < N; ++i) {
+    const size_t s = static_cast<size_t>(I.gslot[i]);
+    if (s == 0) continue;
+    std::copy_n(&gkey[i * kGeoSlots], kGeoSlots, &I.gkey[s * kGeoSlots]);
+    std::copy_n(&ghist[i * kGeoSlots * hs], kGeoSlots * hs, &I.ghist[s * kGeoSlots * hs]);
+  }
   I.f.assign(N, Eigen::Vector3d::Zero()); I.t.assign(N, Eigen::Vector3d::Zero());
-  I.geo_rolling.assign(N, 0.0); I.mr.assign(N, 0.0);
+  I.mr.assign(N, 0.0);
   I.rebuildIdIndex();
   if (!I.frozen.empty()) { I.frozen.assign(N, 0); I.woke.assign(N, 0); }  // (a region set before: evaluated at the next rebuild)
   I.list_valid = lv != 0;

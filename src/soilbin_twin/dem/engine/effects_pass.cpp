@@ -161,8 +161,9 @@ void Simulation::Impl::geometryEffects(std::vector<GeoRecord>& rec, size_t from,
   for (size_t c = 0; c < n; ++c) {
     GeoRecord& g = rec[from + c];
     const Eigen::Vector3d& add = eb.force[c];
-    geo_force[g.particle] += add;
-    geo_torque[g.particle] += (g.point - x[g.particle]).cross(add);
+    const int32_t s = gslot[g.particle];  // (> 0: it touches)
+    geo_force[s] += add;
+    geo_torque[s] += (g.point - x[g.particle]).cross(add);
     g.force += add;
   }
 }

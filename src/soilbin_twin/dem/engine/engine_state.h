@@ -255,12 +255,11 @@ struct Simulation::Impl {
   std::vector<int32_t> id, mat, body, idx_of_id;  // particle id, material, clump (-1: free); index by id
   std::vector<uint8_t> fresh;                     // added since the last rebuild (initial-overlap check)
   int32_t next_id = 0;
-  // forces of the step from geometry (planes, meshes), and the totals of clump elements
-  std::vector<Eigen::Vector3d> geo_force, geo_torque, f, t;
-  std::vector<double> geo_rolling, mr;
-  // geometry contact history: kGeoSlots keys (-1: free) and histories per sphere
-  std::vector<int64_t> gkey;
-  std::vector<double> ghist;
+  // the totals of clump elements
+  std::vector<Eigen::Vector3d> f, t;
+  std::vector<double> mr;
+  // geometry slot of each sphere in the pool below; 0: none (assignGeometrySlots())
+  std::vector<int32_t> gslot;
 
   // ---- clumps ---------------------------------------------------------------------------
   std::vector<Clump> clumps;
@@ -272,6 +271,17 @@ struct Simulation::Impl {
   std::vector<int32_t> tri_mesh, tri_local;  // mesh and local index of every triangle
   std::vector<int32_t> geo_start, geo_tri;   // mesh triangles within r + skin of each sphere (at the last rebuild)
   double mesh_disp = 0.0;                    // largest mesh vertex displacement since the last rebuild
+  // The geometry pool, by slot (gslot): only the spheres that can touch a wall or mesh before
+  // the next rebuild hold a slot (about one in eight in a bin). Per slot kGeoSlots contact
+  // keys (-1: free; the used ones first) with history_size doubles each, and the step's
+  // force, torque and rolling-torque sum from geometry. Slot 0 is everyone else's: keys -1,
+  // zero history and forces, never written (geometryOf() and the effects write only slots
+  // > 0), so the integration reads a sphere's geometry force without a test.
+  std::vector<int64_t> gkey;
+  std::vector<double> ghist;
+  std::vector<Eigen::Vector3d> geo_force, geo_torque;
+  std::vector<double> geo_rolling;
+  bool geo_slots_valid = false;  // the slots were assigned for the current state (invalidateCaches() clears it)
 
   // ---- neighbour list (half list with a skin; rows sorted by partner) ------------------
   bool list_valid = false;
@@ -326,11 +336,6 @@ struct Simulation::Impl {
   std::vector<const Acc*> acc_ptr;
   int64_t part_rebuild = -1;
   int part_threads = 0;
-  // geo_near[i]: sphere i was within r + skin of a plane, had mesh candidates or geometry
-  // history at the last rebuild; the others cannot touch geometry before the next rebuild
-  // (they move less than skin / 2), keep geo_force = geo_torque = geo_rolling = 0 and skip
-  // geometryOf(). Empty (or stale size): every sphere is checked.
-  std::vector<uint8_t> geo_near;
   // with pair effects: the entries where sphere s is the partner j, in list order, take the
   // places partner_start[s] ... of partner_effect; partner_pos[k] is entry k's place; empty:
   // rebuild (effectsIndex())
@@ -341,7 +346,7 @@ struct Simulation::Impl {
     max_row = -1;
     e_rstar.clear();
     part_rebuild = -1;
-    geo_near.clear();
+    geo_slots_valid = false;
     partner_start.clear();
   }
 
@@ -364,7 +369,15 @@ struct Simulation::Impl {
 
   // ---- engine/geometry_contacts.cpp: wall and mesh contacts ----------------------------
   void updateMeshes();
-  void findGeometryCandidates();  // at a rebuild: geo_start, geo_tri, geo_near
+  void findGeometryCandidates();  // at a rebuild: geo_start, geo_tri, the geometry slots
+  // The spheres near geometry get a slot, the others none: a sphere is near if it has
+  // geometry history, or is active and has mesh candidates or lies within r + skin of a
+  // plane. The others cannot touch geometry before the next rebuild (every sphere stays
+  // within skin / 2 of its place at the last one), so they skip geometryOf() and their
+  // geometry force is slot 0's zero. Repacks the pool in storage order, each kept slot
+  // with its content. At a rebuild, and before a pair pass after invalidateCaches().
+  void assignGeometrySlots();
+  void resizeGeometryPool(size_t slots);  // an empty pool of that many slots (keys -1, zeros)
   int64_t geometryOf(int i, Flag& fl, std::vector<GeoRecord>& rec, GeoScratch& sc);
   void reduceMeshForces();
 

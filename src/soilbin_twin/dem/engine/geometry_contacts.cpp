@@ -37,8 +37,8 @@ void Simulation::Impl::updateMeshes() {
 }
 
 // Geometry candidates at a rebuild: the mesh triangles within r + skin of each sphere
-// (geo_start, geo_tri), which spheres are near any geometry (geo_near), and the meshes' pose
-// at the rebuild (their displacement since then triggers the next).
+// (geo_start, geo_tri), the geometry slots of the spheres near any geometry, and the
+// meshes' pose at the rebuild (their displacement since then triggers the next).
 void Simulation::Impl::findGeometryCandidates() {
   const int N = n();
   const double skin = cfg.neighbor_skin_m;
@@ -79,18 +79,57 @@ void Simulation::Impl::findGeometryCandidates() {
   } else {
     geo_tri.clear();
   }
-  geo_near.assign(N, 0);
-  for (int i = 0; i < N; ++i) {
-    bool near = (geo_start[i + 1] > geo_start[i]) || gkey[static_cast<size_t>(i) * kGeoSlots] != -1;
-    for (size_t p = 0; p < planes.size() && !near; ++p) near = (x[i] - planes[p].p).dot(planes[p].n) < r[i] + skin;
-    geo_near[i] = near ? 1 : 0;
-    if (!near) { geo_force[i].setZero(); geo_torque[i].setZero(); geo_rolling[i] = 0.0; }
-  }
+  assignGeometrySlots();
   for (auto& me : meshes) me.world_at_build = me.world;
 }
 
-// Geometry (wall and mesh) contacts of sphere i: forces into geo_force/geo_torque/geo_rolling, history slots,
-// mesh contact records. Returns the number of geometry contacts.
+void Simulation::Impl::resizeGeometryPool(size_t slots) {
+  // new vectors, not assign(): their capacity is this size (memoryAccount() counts it)
+  std::vector<int64_t>(slots * kGeoSlots, -1).swap(gkey);
+  std::vector<double>(slots * kGeoSlots * history_size, 0.0).swap(ghist);
+  std::vector<Eigen::Vector3d>(slots, Eigen::Vector3d::Zero()).swap(geo_force);
+  std::vector<Eigen::Vector3d>(slots, Eigen::Vector3d::Zero()).swap(geo_torque);
+  std::vector<double>(slots, 0.0).swap(geo_rolling);
+}
+
+void Simulation::Impl::assignGeometrySlots() {
+  const int N = n();
+  const double skin = cfg.neighbor_skin_m;
+  const bool candidates = geo_start.size() == static_cast<size_t>(N) + 1;
+  const bool any_frozen = frozen_count > 0;
+  std::vector<int32_t> next(N, 0);
+  int32_t slots = 1;  // slot 0: the spheres without one
+  for (int i = 0; i < N; ++i) {
+    bool near = gkey[static_cast<size_t>(gslot[i]) * kGeoSlots] != -1;  // geometry history (slot 0: none)
+    if (!near && !(any_frozen && frozen[i])) {  // a frozen sphere has no geometry contacts (active_region.cpp)
+      near = candidates && geo_start[i + 1] > geo_start[i];
+      for (size_t p = 0; p < planes.size() && !near; ++p) near = (x[i] - planes[p].p).dot(planes[p].n) < r[i] + skin;
+    }
+    if (near) next[i] = slots++;
+  }
+  std::vector<int64_t> old_key;
+  std::vector<double> old_hist;
+  std::vector<Eigen::Vector3d> old_force, old_torque;
+  std::vector<double> old_rolling;
+  old_key.swap(gkey); old_hist.swap(ghist); old_force.swap(geo_force); old_torque.swap(geo_torque); old_rolling.swap(geo_rolling);
+  resizeGeometryPool(slots);
+  const size_t hs = static_cast<size_t>(history_size);
+  for (int i = 0; i < N; ++i) {
+    const size_t from = static_cast<size_t>(gslot[i]), to = static_cast<size_t>(next[i]);
+    if (from == 0 || to == 0) continue;  // a new slot stays empty; a sphere without one had no history
+    std::copy_n(&old_key[from * kGeoSlots], kGeoSlots, &gkey[to * kGeoSlots]);
+    std::copy_n(&old_hist[from * kGeoSlots * hs], kGeoSlots * hs, &ghist[to * kGeoSlots * hs]);
+    geo_force[to] = old_force[from];
+    geo_torque[to] = old_torque[from];
+    geo_rolling[to] = old_rolling[from];
+  }
+  gslot.swap(next);
+  geo_slots_valid = true;
+}
+
+// Geometry (wall and mesh) contacts of sphere i (it has a geometry slot): forces into its
+// slot's geo_force/geo_torque/geo_rolling, its contact keys and history, mesh contact
+// records. Returns the number of geometry contacts.
 int64_t Simulation::Impl::geometryOf(int i, Flag& fl, std::vector<GeoRecord>& rec, GeoScratch& sc) {
   const auto& opt = cfg.model;
   const bool record_planes = geometry_effects;
@@ -100,9 +139,13 @@ int64_t Simulation::Impl::geometryOf(int i, Flag& fl, std::vector<GeoRecord>& re
   double* new_hist = sc.new_hist;
   int64_t count = 0;
   if (frozen_count > 0 && frozen[i]) return 0;  // a frozen sphere has no wall or mesh contacts (active_region.cpp)
-  geo_force[i].setZero();
-  geo_torque[i].setZero();
-  geo_rolling[i] = 0.0;
+  const size_t slot = static_cast<size_t>(gslot[i]);  // > 0: only spheres near geometry come here
+  Eigen::Vector3d& gf = geo_force[slot];
+  Eigen::Vector3d& gt = geo_torque[slot];
+  double& gr = geo_rolling[slot];
+  gf.setZero();
+  gt.setZero();
+  gr = 0.0;
   const Eigen::Vector3d xi = x[i];
   const double ri = r[i];
   int nc = 0;
@@ -162,8 +205,8 @@ int64_t Simulation::Impl::geometryOf(int i, Flag& fl, std::vector<GeoRecord>& re
     }
   }
   int nk = 0;
-  const int64_t* old_key = &gkey[static_cast<size_t>(i) * kGeoSlots];
-  const double* old_hist = &ghist[static_cast<size_t>(i) * kGeoSlots * history_size];
+  const int64_t* old_key = &gkey[slot * kGeoSlots];
+  const double* old_hist = &ghist[slot * kGeoSlots * history_size];
   for (int a = 0; a < nc; ++a) {
     if (!cand[a].keep) continue;
     if (nk >= kGeoSlots) { fl.set(i, kGeoOverflow, nc); break; }
@@ -207,15 +250,15 @@ int64_t Simulation::Impl::geometryOf(int i, Flag& fl, std::vector<GeoRecord>& re
     ContactResult out;
     const LawConstants& lc = law[mat[i] * material_count + gmat];
     contactForce(lc, tangentialDamping(lc, g.r_star, g.m_star), opt, g, dt, h, out);
-    geo_force[i] += out.force;
-    geo_torque[i] += ai.cross(out.force) + out.torque_i;
-    geo_rolling[i] += out.rolling_i;
+    gf += out.force;
+    gt += ai.cross(out.force) + out.torque_i;
+    gr += out.rolling_i;
     ++count;
     if (c.mesh >= 0 || record_planes)
       rec.push_back(GeoRecord{i, c.mesh, gmat, g.n, c.c, out.force, out.torque_i, g.v_rel, g.delta, ri});
   }
-  int64_t* ok = &gkey[static_cast<size_t>(i) * kGeoSlots];
-  double* oh = &ghist[static_cast<size_t>(i) * kGeoSlots * history_size];
+  int64_t* ok = &gkey[slot * kGeoSlots];
+  double* oh = &ghist[slot * kGeoSlots * history_size];
   if (nk == 0 && ok[0] == -1) return count;  // no geometry contact before or now: nothing to write
   // The slots are always written as [nk keys, then -1 with zero history]: beyond the old
   // and the new count they already hold -1 and zeros (no stores there: they were up to

@@ -32,6 +32,7 @@ void Simulation::Impl::pairSetup() {  // shared inputs of the pair phase
     if (e_rstar.size() != nb_j.size()) entryConstants();  // (sizes e_ct and e_pair too)
     usePartition(threads);  // the team size asked for; pairPhase() redoes it if the team differs
   }
+  if (!geo_slots_valid) assignGeometrySlots();  // (after a checkpoint load or a new plane, without a rebuild)
   if (pair_effects) effectsIndex();
 }
 
@@ -161,7 +162,7 @@ bool Simulation::Impl::pairPhase(int64_t& touching, int64_t& geo_count, double* 
       A[i].f += Fi;
       A[i].t += Ti;
       A[i].mr += Mi;
-      geo_count += geometryOf(i, fl, rec, scratch);
+      if (gslot[i] > 0) geo_count += geometryOf(i, fl, rec, scratch);
       if (eb && (batched >= static_cast<size_t>(kChunkTarget) || rec.size() - geo_from >= 256)) flushEffects();
     }
     if (eb) flushEffects();  // (nowait: the caller's barrier follows)
@@ -222,7 +223,7 @@ void Simulation::Impl::pairBlockSimdT(int b, int e, int tid, Acc* A, Flag& fl, s
   int32_t* __restrict Ck = ch.ck.data();
   int32_t* Cp = ch.cpair.data();  // read by the kernel
   ChunkRowSum* __restrict RowF = row_f.data();
-  const bool all_near = geo_near.size() != x.size();
+  const int32_t* GSlot = gslot.data();
   const int64_t* GKey = gkey.data();
   const double* GHist = ghist.data();
   const bool rolling = cfg.model.rolling_model == RollingModel::kConstantTorque;
@@ -237,9 +238,9 @@ void Simulation::Impl::pairBlockSimdT(int b, int e, int tid, Acc* A, Flag& fl, s
     // the geometry slots of this chunk's spheres near geometry, read at its end: sparse
     // (about one sphere in eight), so the hardware prefetcher does not fetch them
     for (int i = row0; i < row; ++i)
-      if (all_near || geo_near[i]) {
-        __builtin_prefetch(GKey + static_cast<size_t>(i) * kGeoSlots);
-        __builtin_prefetch(GHist + static_cast<size_t>(i) * kGeoSlots * 4);
+      if (const size_t s = static_cast<size_t>(GSlot[i])) {
+        __builtin_prefetch(GKey + s * kGeoSlots);
+        __builtin_prefetch(GHist + s * kGeoSlots * 4);
       }
     // pass A: separation test, touching pairs compacted without a branch (slot n is
     // written always and kept only if touching); separated ones lose their history
@@ -361,7 +362,7 @@ void Simulation::Impl::pairBlockSimdT(int b, int e, int tid, Acc* A, Flag& fl, s
     }
     const size_t geo_from = rec.size();
     for (int i = row0; i < row; ++i)
-      if (all_near || geo_near[i]) geo_count += geometryOf(i, fl, rec, scratch);
+      if (GSlot[i] > 0) geo_count += geometryOf(i, fl, rec, scratch);
     if (geometry_effects) geometryEffects(rec, geo_from, *eb);
     // (a flagged contact stops it: the blow-up report shows the sphere before the step)
     if (otf && fl.reason == kNone && row > otf->from)
@@ -429,6 +430,7 @@ void Simulation::Impl::integrateRangeT(int i0, int i1, const IntegrationInputs& 
   Eigen::Vector3d* __restrict V = v.data();
   Eigen::Vector3d* __restrict W = w.data();
   const Eigen::Vector3d* __restrict XB = x_build.data();
+  const int32_t* __restrict GS = gslot.data();
   const Eigen::Vector3d* __restrict FG = geo_force.data();
   const Eigen::Vector3d* __restrict TG = geo_torque.data();
   const double* __restrict MRG = geo_rolling.data();
@@ -446,8 +448,9 @@ void Simulation::Impl::integrateRangeT(int i0, int i1, const IntegrationInputs& 
     // neighbours on it are dropped, it is a fixed obstacle to them
     if constexpr (kFrozen)
       if (Frozen[i]) continue;
-    Eigen::Vector3d F = FG[i], T = TG[i];
-    double Mr = MRG[i];
+    const int32_t s = GS[i];  // 0: slot 0's zeros
+    Eigen::Vector3d F = FG[s], T = TG[s];
+    double Mr = MRG[s];
     if constexpr (kPairEffects) {
       // thread 0's sums, then the pairs' effect forces and torques in list order: the
       // entries where i is the partner j (rows before i: minus), then i's own row. Every
