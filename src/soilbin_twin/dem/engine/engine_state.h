@@ -327,7 +327,8 @@ struct Simulation::Impl {
   // ---- derived caches: recomputed on use after invalidateCaches() ----------------------
   int max_row = -1;  // longest neighbour-list row; -1: recount
   // per list entry constants of the pair kernel (entryConstants()): r*, c_t and the
-  // material-pair index; empty: recompute (e_rstar keys all three)
+  // material-pair index; empty: recompute (e_rstar keys all three; all three are cleared,
+  // so that resize() allocates the list's size, not twice the last one)
   std::vector<double> e_rstar, e_ct;
   std::vector<int32_t> e_pair;
   // row blocks of the threads and the index range [acc_lo, acc_hi) each thread's
@@ -345,6 +346,8 @@ struct Simulation::Impl {
   void invalidateCaches() {
     max_row = -1;
     e_rstar.clear();
+    e_ct.clear();
+    e_pair.clear();
     part_rebuild = -1;
     geo_slots_valid = false;
     partner_start.clear();
