@@ -35,9 +35,21 @@ std::vector<std::string> SimulationConfig::validate() const {
 
 void Simulation::Impl::refreshClumpIndex() {
   clump_idx.resize(clumps.size());
+  clump_first.resize(clumps.size());
+  int32_t slots = 0;
   for (size_t c = 0; c < clumps.size(); ++c) {
     clump_idx[c].clear();
-    for (int e : clumps[c].element_ids) clump_idx[c].push_back(idx_of_id[e]);
+    clump_first[c] = slots;
+    for (int e : clumps[c].element_ids) {
+      const int i = idx_of_id[e];
+      clump_idx[c].push_back(i);
+      elem_slot[i] = slots++;
+    }
+  }
+  if (elem_f.size() != static_cast<size_t>(slots)) {  // (new vectors: capacity = size)
+    std::vector<Eigen::Vector3d>(slots, Eigen::Vector3d::Zero()).swap(elem_f);
+    std::vector<Eigen::Vector3d>(slots, Eigen::Vector3d::Zero()).swap(elem_t);
+    std::vector<double>(slots, 0.0).swap(elem_mr);
   }
 }
 
@@ -53,12 +65,11 @@ int Simulation::Impl::pushSphere(const Eigen::Vector3d& p, double rad, int mater
   if (!p.allFinite() || !vel.allFinite() || !om.allFinite()) throw std::invalid_argument("sphere state must be finite");
   if (material < 0 || material >= materials.size()) throw std::invalid_argument("unknown material index " + std::to_string(material));
   x.push_back(p); v.push_back(vel); w.push_back(om); x_build.push_back(p);
-  f.emplace_back(Eigen::Vector3d::Zero()); t.emplace_back(Eigen::Vector3d::Zero());
   r.push_back(rad); m.push_back(mass);
   inv_m.push_back(1.0 / mass);
   inv_i.push_back(1.0 / (0.4 * mass * rad * rad));
-  mr.push_back(0.0);
   id.push_back(next_id); mat.push_back(material); body.push_back(clump); fresh.push_back(1);
+  elem_slot.push_back(-1);  // (a clump element's: refreshClumpIndex())
   if (!frozen.empty()) { frozen.push_back(0); woke.push_back(0); }  // active until the next rebuild decides
   gslot.push_back(0);  // no geometry slot until the next rebuild (it is due) gives one
   geo_slots_valid = false;
@@ -437,8 +448,9 @@ Simulation::MemoryAccount Simulation::memoryAccount() const {
   MemoryAccount a;
   if (I.n() == 0) return a;
   auto b = [](const auto& v) { return static_cast<double>(v.capacity() * sizeof(v[0])); };
-  a.sphere_arrays = b(I.x) + b(I.v) + b(I.w) + b(I.x_build) + b(I.f) + b(I.t) + b(I.r) + b(I.m) + b(I.inv_m) +
-                    b(I.inv_i) + b(I.mr) + b(I.id) + b(I.mat) + b(I.body) + b(I.idx_of_id) + b(I.fresh) + b(I.gslot);
+  a.sphere_arrays = b(I.x) + b(I.v) + b(I.w) + b(I.x_build) + b(I.r) + b(I.m) + b(I.inv_m) + b(I.inv_i) + b(I.id) +
+                    b(I.mat) + b(I.body) + b(I.idx_of_id) + b(I.fresh) + b(I.gslot) + b(I.elem_slot) + b(I.elem_f) +
+                    b(I.elem_t) + b(I.elem_mr);
   for (const auto& q : I.acc) a.thread_accumulators += b(q);
   a.pair_history = b(I.hist) + b(I.touched);
   a.geometry_history = b(I.gkey) + b(I.ghist) + b(I.geo_force) + b(I.geo_torque) + b(I.geo_rolling);

@@ -150,9 +150,8 @@ void Simulation::loadCheckpoint(const std::string& path, uint64_t key) {
     std::copy_n(&gkey[i * kGeoSlots], kGeoSlots, &I.gkey[s * kGeoSlots]);
     std::copy_n(&ghist[i * kGeoSlots * hs], kGeoSlots * hs, &I.ghist[s * kGeoSlots * hs]);
   }
-  I.f.assign(N, Eigen::Vector3d::Zero()); I.t.assign(N, Eigen::Vector3d::Zero());
-  I.mr.assign(N, 0.0);
-  I.rebuildIdIndex();
+  I.elem_slot.assign(N, -1);
+  I.rebuildIdIndex();  // (and the clump elements' slots)
   if (!I.frozen.empty()) { I.frozen.assign(N, 0); I.woke.assign(N, 0); }  // (a region set before: evaluated at the next rebuild)
   I.list_valid = lv != 0;
   if (I.list_valid) {

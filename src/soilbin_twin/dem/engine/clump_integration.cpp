@@ -27,10 +27,14 @@ void Simulation::Impl::integrateClumps(double& md2) {
     const auto& idx = clump_idx[c];
     Eigen::Vector3d F = cl.mass * grav, T = Eigen::Vector3d::Zero();
     double Mr = 0.0;
-    for (int e : idx) {
-      F += f[e];
-      T += (x[e] - cl.x).cross(f[e]) + t[e];
-      Mr += mr[e];
+    const Eigen::Vector3d* ef = &elem_f[clump_first[c]];  // (element q's totals: ef[q], et[q], emr[q])
+    const Eigen::Vector3d* et = &elem_t[clump_first[c]];
+    const double* emr = &elem_mr[clump_first[c]];
+    for (size_t q = 0; q < idx.size(); ++q) {
+      const int e = idx[q];
+      F += ef[q];
+      T += (x[e] - cl.x).cross(ef[q]) + et[q];
+      Mr += emr[q];
     }
     cl.v += F * (h / cl.mass);
     cl.x += cl.v * h;

@@ -255,15 +255,19 @@ struct Simulation::Impl {
   std::vector<int32_t> id, mat, body, idx_of_id;  // particle id, material, clump (-1: free); index by id
   std::vector<uint8_t> fresh;                     // added since the last rebuild (initial-overlap check)
   int32_t next_id = 0;
-  // the totals of clump elements
-  std::vector<Eigen::Vector3d> f, t;
-  std::vector<double> mr;
+  std::vector<int32_t> elem_slot;  // a clump element's place in elem_f, elem_t, elem_mr; -1: a free sphere
   // geometry slot of each sphere in the pool below; 0: none (assignGeometrySlots())
   std::vector<int32_t> gslot;
 
   // ---- clumps ---------------------------------------------------------------------------
   std::vector<Clump> clumps;
   std::vector<std::vector<int32_t>> clump_idx;  // storage indices of each clump's elements
+  // the step's force, torque and rolling-torque sum of each clump element (integrateRange()
+  // writes them, integrateClumps() reads them), clump after clump in element order: the
+  // elements of clump c from clump_first[c] on (refreshClumpIndex())
+  std::vector<Eigen::Vector3d> elem_f, elem_t;
+  std::vector<double> elem_mr;
+  std::vector<int32_t> clump_first;
 
   // ---- geometry -------------------------------------------------------------------------
   std::vector<engine::Plane> planes;

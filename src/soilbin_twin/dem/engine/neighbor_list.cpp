@@ -48,9 +48,8 @@ void Simulation::Impl::collectHistory() {
 void Simulation::Impl::permute(const std::vector<int>& new_to_old) {
   permuteVec(x, new_to_old); permuteVec(v, new_to_old); permuteVec(w, new_to_old);
   permuteVec(x_build, new_to_old);
-  permuteVec(f, new_to_old); permuteVec(t, new_to_old);
   permuteVec(r, new_to_old); permuteVec(m, new_to_old); permuteVec(inv_m, new_to_old);
-  permuteVec(inv_i, new_to_old); permuteVec(mr, new_to_old);
+  permuteVec(inv_i, new_to_old); permuteVec(elem_slot, new_to_old);
   permuteVec(id, new_to_old); permuteVec(mat, new_to_old); permuteVec(body, new_to_old);
   permuteVec(fresh, new_to_old);
   if (!frozen.empty()) { permuteVec(frozen, new_to_old); permuteVec(woke, new_to_old); }

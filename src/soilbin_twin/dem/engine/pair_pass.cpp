@@ -437,6 +437,7 @@ void Simulation::Impl::integrateRangeT(int i0, int i1, const IntegrationInputs& 
   const double* __restrict IM = inv_m.data();
   const double* __restrict II = inv_i.data();
   const int32_t* __restrict Body = body.data();
+  const int32_t* __restrict Elem = elem_slot.data();
   const uint8_t* __restrict Frozen = in.frozen;
   // the pairs' effect forces by list entry and the partner index (kPairEffects)
   const int32_t* __restrict PS = partner_start.data();
@@ -499,7 +500,8 @@ void Simulation::Impl::integrateRangeT(int i0, int i1, const IntegrationInputs& 
       }
     }
     if (Body[i] >= 0) {
-      f[i] = F; t[i] = T; mr[i] = Mr;
+      const int32_t e = Elem[i];
+      elem_f[e] = F; elem_t[e] = T; elem_mr[e] = Mr;
       continue;
     }
     Eigen::Vector3d vi = V[i] + (F * IM[i] + grav) * h;
