@@ -237,10 +237,10 @@ class Simulation {
   double bytesPerSphere() const;
   /// bytesPerSphere() by kind [bytes per sphere]; the parts sum to it.
   struct MemoryAccount {
-    double sphere_arrays = 0.0;       ///< state, forces, constants, ids of each sphere
+    double sphere_arrays = 0.0;       ///< state, constants, ids, slots of each sphere; clump elements' totals
     double thread_accumulators = 0.0;  ///< one force/torque accumulator per sphere and thread
     double pair_history = 0.0;        ///< tangential history and touched flag of each list entry
-    double geometry_history = 0.0;    ///< wall and mesh contact slots (keys and history) of each sphere
+    double geometry_history = 0.0;    ///< geometry pool: contact keys, history and forces of the spheres near a wall or mesh
     double neighbour_list = 0.0;      ///< list entries, row starts, per-entry constants, mesh candidates
     double other = 0.0;               ///< kernel chunks, effect buffers and index
     double total() const {

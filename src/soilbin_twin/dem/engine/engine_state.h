@@ -276,7 +276,7 @@ struct Simulation::Impl {
   std::vector<int32_t> geo_start, geo_tri;   // mesh triangles within r + skin of each sphere (at the last rebuild)
   double mesh_disp = 0.0;                    // largest mesh vertex displacement since the last rebuild
   // The geometry pool, by slot (gslot): only the spheres that can touch a wall or mesh before
-  // the next rebuild hold a slot (about one in eight in a bin). Per slot kGeoSlots contact
+  // the next rebuild hold a slot (about one in ten on the bench scene). Per slot kGeoSlots contact
   // keys (-1: free; the used ones first) with history_size doubles each, and the step's
   // force, torque and rolling-torque sum from geometry. Slot 0 is everyone else's: keys -1,
   // zero history and forces, never written (geometryOf() and the effects write only slots
