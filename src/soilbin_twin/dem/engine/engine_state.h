@@ -255,16 +255,19 @@ struct Simulation::Impl {
   std::vector<int32_t> id, mat, body, idx_of_id;  // particle id, material, clump (-1: free); index by id
   std::vector<uint8_t> fresh;                     // added since the last rebuild (initial-overlap check)
   int32_t next_id = 0;
-  // forces of the step from geometry (planes, meshes), and the totals of clump elements
-  std::vector<Eigen::Vector3d> geo_force, geo_torque, f, t;
-  std::vector<double> geo_rolling, mr;
-  // geometry contact history: kGeoSlots keys (-1: free) and histories per sphere
-  std::vector<int64_t> gkey;
-  std::vector<double> ghist;
+  std::vector<int32_t> elem_slot;  // a clump element's place in elem_f, elem_t, elem_mr; -1: a free sphere
+  // geometry slot of each sphere in the pool below; 0: none (assignGeometrySlots())
+  std::vector<int32_t> gslot;
 
   // ---- clumps ---------------------------------------------------------------------------
   std::vector<Clump> clumps;
   std::vector<std::vector<int32_t>> clump_idx;  // storage indices of each clump's elements
+  // the step's force, torque and rolling-torque sum of each clump element (integrateRange()
+  // writes them, integrateClumps() reads them), clump after clump in element order: the
+  // elements of clump c from clump_first[c] on (refreshClumpIndex())
+  std::vector<Eigen::Vector3d> elem_f, elem_t;
+  std::vector<double> elem_mr;
+  std::vector<int32_t> clump_first;
 
   // ---- geometry -------------------------------------------------------------------------
   std::vector<engine::Plane> planes;
@@ -272,6 +275,17 @@ struct Simulation::Impl {
   std::vector<int32_t> tri_mesh, tri_local;  // mesh and local index of every triangle
   std::vector<int32_t> geo_start, geo_tri;   // mesh triangles within r + skin of each sphere (at the last rebuild)
   double mesh_disp = 0.0;                    // largest mesh vertex displacement since the last rebuild
+  // The geometry pool, by slot (gslot): only the spheres that can touch a wall or mesh before
+  // the next rebuild hold a slot (about one in ten on the bench scene). Per slot kGeoSlots contact
+  // keys (-1: free; the used ones first) with history_size doubles each, and the step's
+  // force, torque and rolling-torque sum from geometry. Slot 0 is everyone else's: keys -1,
+  // zero history and forces, never written (geometryOf() and the effects write only slots
+  // > 0), so the integration reads a sphere's geometry force without a test.
+  std::vector<int64_t> gkey;
+  std::vector<double> ghist;
+  std::vector<Eigen::Vector3d> geo_force, geo_torque;
+  std::vector<double> geo_rolling;
+  bool geo_slots_valid = false;  // the slots were assigned for the current state (invalidateCaches() clears it)
 
   // ---- neighbour list (half list with a skin; rows sorted by partner) ------------------
   bool list_valid = false;
@@ -317,7 +331,8 @@ struct Simulation::Impl {
   // ---- derived caches: recomputed on use after invalidateCaches() ----------------------
   int max_row = -1;  // longest neighbour-list row; -1: recount
   // per list entry constants of the pair kernel (entryConstants()): r*, c_t and the
-  // material-pair index; empty: recompute (e_rstar keys all three)
+  // material-pair index; empty: recompute (e_rstar keys all three; all three are cleared,
+  // so that resize() allocates the list's size, not twice the last one)
   std::vector<double> e_rstar, e_ct;
   std::vector<int32_t> e_pair;
   // row blocks of the threads and the index range [acc_lo, acc_hi) each thread's
@@ -326,11 +341,6 @@ struct Simulation::Impl {
   std::vector<const Acc*> acc_ptr;
   int64_t part_rebuild = -1;
   int part_threads = 0;
-  // geo_near[i]: sphere i was within r + skin of a plane, had mesh candidates or geometry
-  // history at the last rebuild; the others cannot touch geometry before the next rebuild
-  // (they move less than skin / 2), keep geo_force = geo_torque = geo_rolling = 0 and skip
-  // geometryOf(). Empty (or stale size): every sphere is checked.
-  std::vector<uint8_t> geo_near;
   // with pair effects: the entries where sphere s is the partner j, in list order, take the
   // places partner_start[s] ... of partner_effect; partner_pos[k] is entry k's place; empty:
   // rebuild (effectsIndex())
@@ -340,8 +350,10 @@ struct Simulation::Impl {
   void invalidateCaches() {
     max_row = -1;
     e_rstar.clear();
+    e_ct.clear();
+    e_pair.clear();
     part_rebuild = -1;
-    geo_near.clear();
+    geo_slots_valid = false;
     partner_start.clear();
   }
 
@@ -364,7 +376,15 @@ struct Simulation::Impl {
 
   // ---- engine/geometry_contacts.cpp: wall and mesh contacts ----------------------------
   void updateMeshes();
-  void findGeometryCandidates();  // at a rebuild: geo_start, geo_tri, geo_near
+  void findGeometryCandidates();  // at a rebuild: geo_start, geo_tri, the geometry slots
+  // The spheres near geometry get a slot, the others none: a sphere is near if it has
+  // geometry history, or is active and has mesh candidates or lies within r + skin of a
+  // plane. The others cannot touch geometry before the next rebuild (every sphere stays
+  // within skin / 2 of its place at the last one), so they skip geometryOf() and their
+  // geometry force is slot 0's zero. Repacks the pool in storage order, each kept slot
+  // with its content. At a rebuild, and before a pair pass after invalidateCaches().
+  void assignGeometrySlots();
+  void resizeGeometryPool(size_t slots);  // an empty pool of that many slots (keys -1, zeros)
   int64_t geometryOf(int i, Flag& fl, std::vector<GeoRecord>& rec, GeoScratch& sc);
   void reduceMeshForces();
 
