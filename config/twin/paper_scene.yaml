@@ -9,6 +9,12 @@ dem:
   gravity_m_per_s2: [0.0, 0.0, -9.81]
   neighbor_skin_m: 0.002
   max_overlap_fraction: 0.9
+  # The soil against the sensor (K1 = 5 R* min(Y): the sensor's Y = 5.35e5 Pa, Table 1) is 14
+  # times softer than soil against soil: where the HP's pile presses the sensor, a soil sphere
+  # indents a sensor element by more than its own radius (F / K1; EDEM has no such guard).
+  # Guard that pair at 1.9 soil radii (README "Paper-geometry benchmark").
+  pair_max_overlap_fraction:
+    - {material_a: sandy_soil, material_b: displacement_sensor, max_overlap_fraction: 1.9}
 bed:
   box_m: [3.0, 0.7, 0.5]
   fill_height_m: 0.45

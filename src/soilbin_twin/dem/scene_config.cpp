@@ -147,6 +147,19 @@ void readDemSection(const ConfigNode& dem, const std::string& base_dir, SceneCon
       }
     }
   }
+  // the blow-up guard of one material pair (SimulationConfig::pair_max_overlap_fraction)
+  if (dem.has("pair_max_overlap_fraction")) {
+    for (const auto& p : dem.children("pair_max_overlap_fraction")) {
+      SimulationConfig::PairOverlapLimit limit;
+      limit.material_a = p.text("material_a");
+      limit.material_b = p.text("material_b");
+      for (const auto& nm : {limit.material_a, limit.material_b})
+        if (!scene.materials.hasMaterial(nm))
+          throw p.error(nm == limit.material_a ? "material_a" : "material_b", "names unknown material '" + nm + "'");
+      limit.max_overlap_fraction = p.number("max_overlap_fraction", Range{0.0, 2.0, true, true});
+      s.pair_max_overlap_fraction.push_back(limit);
+    }
+  }
 }
 
 SceneConfig loadSceneConfigString(const std::string& yaml, const std::string& source, const std::string& base_dir) {

@@ -27,6 +27,10 @@ std::vector<std::string> SimulationConfig::validate() const {
   if (!(min_steps_per_contact_period >= 4)) e.push_back("min_steps_per_contact_period = " + fmt(min_steps_per_contact_period) + " must be >= 4");
   if (!(max_speed_mps > 0)) e.push_back("max_speed_mps must be > 0");
   if (!(max_overlap_fraction > 0 && max_overlap_fraction < 1)) e.push_back("max_overlap_fraction must be in (0, 1)");
+  for (const auto& p : pair_max_overlap_fraction)
+    if (!(p.max_overlap_fraction > 0 && p.max_overlap_fraction < 2))
+      e.push_back("pair_max_overlap_fraction (" + p.material_a + ", " + p.material_b + ") = " + fmt(p.max_overlap_fraction) +
+                  " must be in (0, 2)");
   if (!(initial_overlap_tolerance_m >= 0)) e.push_back("initial_overlap_tolerance_m must be >= 0");
   if (threads < 0) e.push_back("threads must be >= 0");
   if (spatial_sort_interval < 0) e.push_back("spatial_sort_interval must be >= 0");
@@ -89,6 +93,18 @@ void Simulation::Impl::prepare() {
     for (int b = 0; b < material_count; ++b)
       if (materials.hasPair(a, b)) coef[a * material_count + b] = mixPair(materials.material(a), materials.material(b), materials.pair(a, b));
   for (int q = 0; q < material_count * material_count; ++q) law[q] = lawConstants(coef[q]);
+  // blow-up guard per material pair; the kernels flag with the smallest, the flag sites
+  // re-check a flagged contact against its own pair's (a flag is rare)
+  pair_max_overlap.assign(material_count * material_count, cfg.max_overlap_fraction);
+  kernel_max_overlap = cfg.max_overlap_fraction;
+  for (const auto& p : cfg.pair_max_overlap_fraction) {
+    for (const auto& name : {p.material_a, p.material_b})
+      if (!materials.hasMaterial(name))
+        throw std::invalid_argument("pair_max_overlap_fraction names unknown material '" + name + "'");
+    const int a = materials.index(p.material_a), b = materials.index(p.material_b);
+    pair_max_overlap[a * material_count + b] = pair_max_overlap[b * material_count + a] = p.max_overlap_fraction;
+    kernel_max_overlap = std::min(kernel_max_overlap, p.max_overlap_fraction);
+  }
   // smallest sphere per particle material, and whether two bodies of it can touch (the
   // elements of one clump never do: a lone sensor clump needs no sensor-sensor pair)
   std::vector<double> rmin(material_count, std::numeric_limits<double>::infinity());

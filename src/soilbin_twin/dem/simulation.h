@@ -71,8 +71,20 @@ struct SimulationConfig {
   double min_steps_per_contact_period = 10.0;
   /// Blow-up guards: a particle faster than this [m/s] stops the run.
   double max_speed_mps = 50.0;
-  /// Blow-up guard: overlap / smaller radius beyond this stops the run.
+  /// Blow-up guard: overlap / smaller radius beyond this stops the run, (0, 1): the smaller
+  /// sphere's centre stays outside the larger one.
   double max_overlap_fraction = 0.3;
+  /// The guard of one material pair instead, (0, 2). A soft pair of the hysteretic spring
+  /// (K1 = 5 R* min(Y1, Y2)) under load overlaps F / K1, which can exceed the smaller radius:
+  /// the paper's soil against its sensor (Y 5.35e5 Pa against 1e7) indents the sensor's
+  /// larger element spheres by more than a soil radius where the HP's pile presses on it, and
+  /// EDEM has no such guard. Above 1 the smaller sphere's centre lies inside the larger one;
+  /// the force still points out of it along the centre line.
+  struct PairOverlapLimit {
+    std::string material_a, material_b;
+    double max_overlap_fraction = 0.0;
+  };
+  std::vector<PairOverlapLimit> pair_max_overlap_fraction;
   /// Newly added spheres may not overlap others by more than this [m].
   double initial_overlap_tolerance_m = 1e-9;
   int threads = 0;                 ///< OpenMP threads; 0 = OpenMP default

@@ -73,6 +73,18 @@ TEST(DemConfig, BadValuesNameFileKeyValueAndRange) {
   expectError("    - {material_a: soil, material_b: soil, restitution: 0.6, static_friction: -0.49, rolling_friction: 0.39, damping_factor: 0.5, stiffness_factor: 0.85, cohesion_energy_density_j_per_m3: 0.0}\n", "static_friction");
   expectError("    - {material_a: soil, material_b: clay, " + ok + "}\n", "clay");
   expectError("    - {material_a: soil, material_b: soil, colour: red, " + ok + "}\n", "colour");
+  // the blow-up guard of one pair: read, its material names and its range checked
+  const std::string pair = "    - {material_a: soil, material_b: soil, " + ok + "}\n";
+  const auto guarded = loadSceneConfigString(
+      mat + pair + "  max_overlap_fraction: 0.9\n  pair_max_overlap_fraction:\n    - {material_a: soil, material_b: soil, max_overlap_fraction: 1.5}\n",
+      "guard.yaml", ".");
+  ASSERT_EQ(guarded.simulation.pair_max_overlap_fraction.size(), 1u);
+  EXPECT_DOUBLE_EQ(guarded.simulation.pair_max_overlap_fraction[0].max_overlap_fraction, 1.5);
+  EXPECT_DOUBLE_EQ(guarded.simulation.max_overlap_fraction, 0.9);
+  expectError(pair + "  pair_max_overlap_fraction:\n    - {material_a: soil, material_b: sensor, max_overlap_fraction: 1.5}\n", "sensor");
+  expectError(pair + "  pair_max_overlap_fraction:\n    - {material_a: soil, material_b: soil, max_overlap_fraction: 2.5}\n",
+              "pair_max_overlap_fraction[0].max_overlap_fraction");
+  expectError(pair + "  max_overlap_fraction: 1.5\n", "max_overlap_fraction");
   try {
     loadSceneConfigString("dem:\n  materials:\n    soil: {density_kg_per_m3: 2.9e+3, youngs_modulus_pa: -2.1e+9, shear_modulus_pa: 7.5e+8, poisson_ratio: 0.4}\n  pairs: []\n", "neg.yaml", ".");
     ADD_FAILURE();

@@ -277,5 +277,52 @@ TEST(BlowUp, ExcessiveOverlapNamesThePartnerSphere) {
   }
 }
 
+// The paper's soil against its sensor (K1 = 5 R* min(Y) with the sensor's Y = 5.35e5 Pa): a
+// 7 mm soil sphere thrown at 15 m/s into a 15 mm sensor sphere indents it by about
+// v sqrt(m*/K1) = 8 mm, more than 0.9 of its radius. The global guard stops it; the pair's own
+// guard of 1.5 lets it rebound, and one of 1.1 stops it again, naming the pair.
+TEST(BlowUp, PairGuardAllowsTheSoftSensorContact) {
+  MaterialTable t = paperTable();
+  t.addMaterial(Material{"displacement_sensor", 2500.0, 1.875e8, 7.5e7, 0.25, 5.35e5});
+  t.setPair(0, 2, PairParameters{0.1, 0.5, 0.01, 0.5, 0.85, 8.0e3});
+  auto run = [&](std::vector<SimulationConfig::PairOverlapLimit> limits) {
+    SimulationConfig cfg = noGravity(1e-6);
+    cfg.max_overlap_fraction = 0.9;
+    cfg.pair_max_overlap_fraction = std::move(limits);
+    Simulation sim(t, cfg);
+    sim.addSphere(Eigen::Vector3d(0, 0, 0), 0.007, 0, Eigen::Vector3d(15, 0, 0));
+    sim.addSphere(Eigen::Vector3d(0.0221, 0, 0), 0.015, 2);
+    double deepest = 0;
+    for (int s = 0; s < 3000; ++s) {
+      sim.step(1);
+      deepest = std::max(deepest, 0.022 - (sim.positions()[1] - sim.positions()[0]).norm());
+    }
+    return deepest;
+  };
+  try {
+    run({});
+    ADD_FAILURE() << "the global guard of 0.9 let an overlap of more than 0.9 of the radius pass";
+  } catch (const BlowUpError& e) {
+    EXPECT_NE(e.reason.find("with particle id 1 (displacement_sensor"), std::string::npos) << e.what();
+  }
+  const double deepest = run({{"sandy_soil", "displacement_sensor", 1.5}});
+  EXPECT_GT(deepest, 0.9 * 0.007);
+  EXPECT_LT(deepest, 1.5 * 0.007);
+  EXPECT_THROW(run({{"displacement_sensor", "sandy_soil", 1.1}}), BlowUpError);
+  // the pair's guard is checked: range and material names
+  SimulationConfig bad;
+  bad.pair_max_overlap_fraction = {{"sandy_soil", "displacement_sensor", 2.5}};
+  EXPECT_THROW(Simulation(t, bad), std::invalid_argument);
+  bad.pair_max_overlap_fraction = {{"sandy_soil", "granite", 1.5}};
+  Simulation unknown(t, bad);
+  unknown.addSphere(Eigen::Vector3d(0, 0, 0), 0.007, 0);
+  try {
+    unknown.step(1);
+    ADD_FAILURE();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("granite"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace soilbin_twin::dem

@@ -247,6 +247,8 @@ struct Simulation::Impl {
   int material_count = 0;
   std::vector<PairCoefficients> coef;  // per material pair a * material_count + b (mixPair())
   std::vector<LawConstants> law;       // the same as the law reads them (lawConstants())
+  std::vector<double> pair_max_overlap;  // blow-up guard per material pair (cfg.pair_max_overlap_fraction)
+  double kernel_max_overlap = 1.0;       // the smallest of them: what the pair kernels flag at
   bool simd_pairs = false;             // the contact options are the ones the pair kernel implements
 
   // ---- spheres (structure of arrays in storage order, permuted by spatial sorts) --------

@@ -65,7 +65,7 @@ void Simulation::Impl::entryConstants() {
 bool Simulation::Impl::pairPhase(int64_t& touching, int64_t& geo_count, double* md2) {
   const int N = n();
   const auto& opt = cfg.model;
-  const double maxov = cfg.max_overlap_fraction;
+  const double maxov = kernel_max_overlap;
   {
     const int tid = omp_get_thread_num();
     Flag& fl = flags[tid];
@@ -119,7 +119,8 @@ bool Simulation::Impl::pairPhase(int64_t& touching, int64_t& geo_count, double* 
         detail::SpherePair<detail::ScalarLanes> sp;
         detail::spherePair<detail::ScalarLanes>(detail::lanes(d), d2, ri, r[j], detail::lanes(vi), detail::lanes(wi),
                                                 detail::lanes(v[j]), detail::lanes(w[j]), maxov, sp);
-        if (sp.too_deep) fl.set(i, kOverlap, sp.delta, kPartnerSphere, j);
+        if (sp.too_deep && sp.delta > pair_max_overlap[mati * material_count + mat[j]] * std::min(ri, r[j]))
+          fl.set(i, kOverlap, sp.delta, kPartnerSphere, j);
         ContactGeometry g;
         g.delta = sp.delta;
         g.n = detail::eigen(sp.n);
@@ -200,7 +201,7 @@ void Simulation::Impl::pairBlockSimdT(int b, int e, int tid, Acc* A, Flag& fl, s
   ka.coef = law.data();
   ka.dt = dt;
   ka.cohesion_area = cfg.model.cohesion_area;
-  ka.max_overlap_fraction = cfg.max_overlap_fraction;
+  ka.max_overlap_fraction = kernel_max_overlap;
   const bool any_clump = !clumps.empty();
   const size_t S = kCap > 0 ? static_cast<size_t>(kCap) : static_cast<size_t>(ch.cap);
   double* in = ch.in.data();         // shared with the kernel: not restrict
@@ -314,7 +315,8 @@ void Simulation::Impl::pairBlockSimdT(int b, int e, int tid, Acc* A, Flag& fl, s
           h[0] = out[detail::kO0 * S + c]; h[1] = out[detail::kO1 * S + c];
           h[2] = out[detail::kO2 * S + c]; h[3] = out[detail::kO3 * S + c];
           const double delta = out[detail::kDelta * S + c], fs = out[detail::kFs * S + c];
-          if (out[detail::kOverlapFlag * S + c] != 0.0) fl.set(i, kOverlap, delta, kPartnerSphere, j);
+          if (out[detail::kOverlapFlag * S + c] != 0.0 && delta > pair_max_overlap[EPair[k]] * std::min(r[i], r[j]))
+            fl.set(i, kOverlap, delta, kPartnerSphere, j);
           const Eigen::Vector3d F(out[detail::kFx * S + c], out[detail::kFy * S + c], out[detail::kFz * S + c]);
           const Eigen::Vector3d tI(out[detail::kTix * S + c], out[detail::kTiy * S + c], out[detail::kTiz * S + c]);
           const Eigen::Vector3d tJ(out[detail::kTjx * S + c], out[detail::kTjy * S + c], out[detail::kTjz * S + c]);
