@@ -11,7 +11,8 @@
 // 0.072 N/m. Limitation: the batch holds touching contacts only, so a bridge ruptures at
 // separation s = 0 instead of Willett's s_rup = (1 + theta/2) V^(1/3). Signature: higher
 // HP/sweep forces and VP resistance, most near the surface; less sensor rebound.
-// gamma = 0 is the baseline.
+// gamma = 0 is the baseline. LIGGGHTS: `cohesion washino/capillary/viscous` (Rabinovich's
+// bridge at separation 0 is this force, plus a small overlap term; docs/LIGGGHTS.md).
 #include <cmath>
 
 #include "soilbin_twin/dem/effects/registry.h"
@@ -33,6 +34,13 @@ class CapillaryCohesionEffect : public ContactEffect {
     force_per_radius_n_per_m_ = kTwoPi * v.at("surface_tension_n_per_m") * std::cos(kDegToRad * v.at("contact_angle_deg"));
   }
   EffectContacts contacts() const override { return EffectContacts::kParticlePairs; }
+  LiggghtsCounterpart liggghtsCounterpart() const override {
+    return {LiggghtsCounterpart::Kind::kCapillaryBridge,
+            {"surface_tension_n_per_m", "contact_angle_deg"},
+            "washino/capillary/viscous in contact: 2 pi R* gamma cos(theta) (1 + delta sqrt(pi R* / (2 V_b))), V_b its "
+            "bridge volume: ours plus a term growing with the overlap delta; between particles only and ruptured at "
+            "separation (maxSeparationDistanceRatio 1), as ours; no viscous part (fluidViscosity 0)"};
+  }
   void accumulate(const ContactBatch& b, Eigen::Vector3d* force) const override {
     for (size_t c = 0; c < b.size; ++c) {
       if (b.geometry[c] || b.overlap[c] <= 0.0) continue;

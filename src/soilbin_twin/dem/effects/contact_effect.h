@@ -71,6 +71,26 @@ struct ContactBatch {
 /// Which contacts an effect acts on (ContactEffect::contacts()).
 enum class EffectContacts { kParticlePairs, kGeometry, kAll };
 
+/// How the LIGGGHTS deck generator (twin/liggghts_deck.h, docs/LIGGGHTS.md "Catalog effects")
+/// carries an effect onto LIGGGHTS-PUBLIC 3.8. Each effect states it next to its parameters
+/// (ContactEffect::liggghtsCounterpart()), so no second list of effects can drift from the catalog.
+struct LiggghtsCounterpart {
+  enum class Kind {
+    kNone,              ///< no counterpart: the deck refuses the effect, with `note` as the reason
+    /// `cohesion washino/capillary/viscous` between particles (pair gran only; not at walls or
+    /// tools): surfaceTension = parameters[0] [N/m], contactAngle = parameters[1] [deg]
+    kCapillaryBridge,
+    /// `cohesion sjkr` at walls and tools: parameters[0] [J/m^3] added to the
+    /// cohesionEnergyDensity of every particle-geometry type pair
+    kGeometryCohesion,
+    /// parameters[0] added to the coefficientFriction of every particle-geometry type pair
+    kGeometryFriction,
+  };
+  Kind kind = Kind::kNone;
+  std::vector<std::string> parameters;  ///< names (EffectParameter::name) the kind reads, in its order
+  std::string note;                     ///< kNone: why there is none; else what differs from ours
+};
+
 /// A force term added to the base contact law (see the file comment).
 class ContactEffect {
  public:
@@ -85,6 +105,10 @@ class ContactEffect {
   /// The contacts it acts on: the engine gives it no batch of the other kind (it would add
   /// nothing there).
   virtual EffectContacts contacts() const { return EffectContacts::kAll; }
+  /// Its counterpart on LIGGGHTS (the struct's comment). By default none: the deck refuses it.
+  virtual LiggghtsCounterpart liggghtsCounterpart() const {
+    return {LiggghtsCounterpart::Kind::kNone, {}, "the effect states no LIGGGHTS counterpart (ContactEffect::liggghtsCounterpart)"};
+  }
 };
 
 /// The yield strength Y = pairYieldStrength() (contact_law.h) of every material pair, for

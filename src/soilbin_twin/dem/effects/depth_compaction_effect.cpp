@@ -11,7 +11,8 @@
 // contact overlaps less, so its linear cohesion fell and the bed swelled: the opposite sign
 // of compaction (measured on the small bed: HP force -50 %, sensor lifted 16 mm).
 // Signature: VP resistance steepening with depth, HP and sweep forces rising in proportion
-// to their depth, little change at the surface. g = 0 is the baseline.
+// to their depth, little change at the surface. g = 0 is the baseline. LIGGGHTS: none (the
+// deck refuses it; docs/LIGGGHTS.md).
 #include <algorithm>
 
 #include "soilbin_twin/dem/effects/registry.h"
@@ -33,6 +34,11 @@ class DepthCompactionEffect : public ContactEffect {
     z_ref_ = v.at("reference_height_m");
   }
   EffectContacts contacts() const override { return EffectContacts::kParticlePairs; }
+  LiggghtsCounterpart liggghtsCounterpart() const override {
+    return {LiggghtsCounterpart::Kind::kNone, {},
+            "LIGGGHTS' cohesionEnergyDensity is one value per atom-type pair (fix property/global peratomtypepair) and no "
+            "LIGGGHTS-PUBLIC 3.8 cohesion model varies it with the contact's depth below the surface"};
+  }
   void accumulate(const ContactBatch& b, Eigen::Vector3d* force) const override {
     constexpr double kFourPi = 12.566370614359172;
     for (size_t c = 0; c < b.size; ++c) {

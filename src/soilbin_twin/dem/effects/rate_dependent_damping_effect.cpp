@@ -7,6 +7,7 @@
 // "rate-dependent damping"). Signature: resistance that grows with the tool speed, so the
 // HP and sweep forces at 0.5 m/s rise while the slower vertical push changes less; the
 // sensor's drag grows too. eta = 0 is the baseline (the pair table's restitution damping).
+// LIGGGHTS: none (the deck refuses it; docs/LIGGGHTS.md).
 #include "soilbin_twin/dem/effects/registry.h"
 
 namespace soilbin_twin::dem {
@@ -20,6 +21,13 @@ class RateDependentDampingEffect : public ContactEffect {
              core::Range::closed(0.0, 1.0e4), 0.0}};
   }
   void configure(const EffectValues& v, const MaterialTable&) override { eta_ = v.at("viscosity_pa_s"); }
+  LiggghtsCounterpart liggghtsCounterpart() const override {
+    return {LiggghtsCounterpart::Kind::kNone, {},
+            "LIGGGHTS-PUBLIC 3.8's only viscous contact force besides the restitution dashpot is the liquid bridge's "
+            "(easo or washino/capillary/viscous): its normal part -6 pi mu R* v_n / s_min comes with a tangential viscous "
+            "force that ours lacks, and it acts in pair gran only, so the wall and tool contacts (ours too, where the "
+            "force is measured) would have none"};
+  }
   void accumulate(const ContactBatch& b, Eigen::Vector3d* force) const override {
     for (size_t c = 0; c < b.size; ++c) {
       if (b.overlap[c] <= 0.0) continue;

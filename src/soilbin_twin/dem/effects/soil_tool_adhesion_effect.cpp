@@ -5,6 +5,8 @@
 // a geometry contact, R the particle radius, delta the overlap), acting while overlapping.
 // docs/PHYSICS.md §6.1 lists separate soil-tool adhesion as a candidate missing effect
 // (signature: proportional to the tool contact area, vertical suction force).
+// LIGGGHTS: added to sjkr's cohesionEnergyDensity of the particle-wall and particle-tool
+// pairs (the same law to first order in the overlap; docs/LIGGGHTS.md).
 #include <cmath>
 
 #include "soilbin_twin/dem/effects/registry.h"
@@ -23,6 +25,12 @@ class SoilToolAdhesionEffect : public ContactEffect {
     k_a_ = v.at("energy_density_j_per_m3");
   }
   EffectContacts contacts() const override { return EffectContacts::kGeometry; }
+  LiggghtsCounterpart liggghtsCounterpart() const override {
+    return {LiggghtsCounterpart::Kind::kGeometryCohesion,
+            {"energy_density_j_per_m3"},
+            "sjkr's area at a wall or tool is the lens pi (2 R delta - delta^2), ours 2 pi R delta: the same to first "
+            "order in the overlap, smaller by delta / (2 R); added to the pair table's cohesion of each particle-geometry pair"};
+  }
   void accumulate(const ContactBatch& b, Eigen::Vector3d* force) const override {
     constexpr double kTwoPi = 6.283185307179586;
     for (size_t c = 0; c < b.size; ++c) {

@@ -7,6 +7,8 @@
 // as kinetic friction on top of the base model's tangential spring (no extra history).
 // Signature: forces that grow with the tool's sliding area, the sweep's long blade faces
 // much more than the HP cone; nothing changes inside the soil. dmu = 0 is the baseline.
+// LIGGGHTS: coefficientFriction of the particle-wall and particle-tool pairs raised by dmu
+// (the same force in sustained sliding only; docs/LIGGGHTS.md).
 #include "soilbin_twin/dem/effects/registry.h"
 
 namespace soilbin_twin::dem {
@@ -24,6 +26,13 @@ class SoilToolFrictionEffect : public ContactEffect {
     yield_ = PairYieldTable(materials);
   }
   EffectContacts contacts() const override { return EffectContacts::kGeometry; }
+  LiggghtsCounterpart liggghtsCounterpart() const override {
+    return {LiggghtsCounterpart::Kind::kGeometryFriction,
+            {"friction_increase"},
+            "LIGGGHTS raises the Coulomb cap of the tangential spring to (mu + dmu) F_n; ours adds dmu K1 delta on any "
+            "slip on top of the spring capped at mu F_n: equal in sustained sliding while loading (but LIGGGHTS' F_n "
+            "holds its normal dashpot), smaller in LIGGGHTS below the cap (none) and while unloading"};
+  }
   void accumulate(const ContactBatch& b, Eigen::Vector3d* force) const override {
     if (dmu_ == 0.0) return;
     for (size_t c = 0; c < b.size; ++c)
