@@ -34,6 +34,20 @@ constexpr const char* kThermoModify = "thermo_modify lost ignore norm no flush y
 constexpr double kSameVelocityMps = 1e-9;
 /// Terms per variable line of a long sum (keeps deck lines short).
 constexpr int kTermsPerLine = 16;
+/// capillary_cohesion on washino/capillary/viscous (dem::LiggghtsCounterpart::kCapillaryBridge):
+/// the initial surface liquid content of every particle. It only sets the bridge volume
+/// V_b = 0.05 (V_i + V_j) s (LIGGGHTS' source) of washino's overlap term delta sqrt(pi R* / (2 V_b)),
+/// so it is large: that term is then 0.43 delta / R between equal spheres.
+constexpr double kCapillaryLiquidContent = 10.0;
+/// Washino's bridge volume fraction (lbVolumeFraction, its default without modifyLbVolume).
+constexpr double kWashinoBridgeFraction = 0.05;
+/// Washino's minSeparationDistanceRatio: enters its viscous force only, which is zero here
+/// (fluidViscosity 0); LIGGGHTS' recommended value.
+constexpr double kWashinoMinSeparationRatio = 1.01;
+/// Washino's angle of a type pair is 0.5 theta_i theta_j [rad] in LIGGGHTS 3.8.0 (Debian's; the
+/// mean 0.5 (theta_i + theta_j) from 2021 on): our cos(theta) goes into the surface tension and
+/// every type's contactAngle is 0, the same in both.
+constexpr double kDegToRad = kPi / 180.0;
 /// Default time limit of job.slurm (liggghtsDefaultWallTime): this many particle-steps per
 /// second per rank (about half of what one rank did on the shared 2-core machine,
 /// docs/LIGGGHTS.md "Figures"), times kWallTimeSafety, at least kMinWallTimeS.
@@ -107,6 +121,7 @@ class DeckBuilder {
   LiggghtsDeck build() {
     refuseUnmapped();
     chooseTypes();
+    mapEffects();
     deck_.time_step_s = dem::sceneTimeStep(sc_);
     deck_.deposition_time_step_s = deck_.time_step_s * sc_.bed.deposition_time_step_factor;
     deck_.particle_count = dem::bedParticleCount(sc_.bed);
@@ -155,10 +170,29 @@ class DeckBuilder {
     deck_.mapping.push_back({std::move(ours), std::move(liggghts), a, b, std::move(relation)});
   }
 
+  /// A catalog effect and the counterpart it states (dem::ContactEffect::liggghtsCounterpart()).
+  struct MappedEffect {
+    std::string key;  // "dem.effects[i]"
+    dem::EffectSpec spec;
+    dem::LiggghtsCounterpart counterpart;
+    double value(size_t k) const { return spec.values.at(counterpart.parameters.at(k)); }
+    std::string param(size_t k) const { return key + ".params." + counterpart.parameters.at(k); }
+  };
+
   void refuseUnmapped() {
-    for (size_t i = 0; i < sc_.effects.size(); ++i)
-      refuse(file_, "dem.effects[" + std::to_string(i) + "].type", sc_.effects[i].type,
-             "contact effects of our catalog have no LIGGGHTS-PUBLIC 3.8 contact model (issue #16: catalog effects mapping)");
+    for (size_t i = 0; i < sc_.effects.size(); ++i) {
+      MappedEffect e{"dem.effects[" + std::to_string(i) + "]", {}, {}};
+      try {
+        e.spec = dem::parseEffectSpec(sc_.effects[i].type, sc_.effects[i].values);  // the defaults filled in
+      } catch (const dem::EffectSpecError& error) {
+        throw core::ConfigError(file_ + ": " + e.key + ": " + error.what());
+      }
+      e.counterpart = dem::makeContactEffect(e.spec.type)->liggghtsCounterpart();
+      if (e.counterpart.kind == dem::LiggghtsCounterpart::Kind::kNone)
+        refuse(file_, e.key + ".type", e.spec.type,
+               "effect '" + e.spec.type + "' has no LIGGGHTS-PUBLIC 3.8 counterpart: " + e.counterpart.note);
+      effects_.push_back(std::move(e));
+    }
     if (sc_.bed.particle_shape != "sphere")
       refuse(file_, "bed.particle_shape", sc_.bed.particle_shape,
              "the deck deposits spheres only; clumps (fix multisphere) are not mapped");
@@ -212,6 +246,32 @@ class DeckBuilder {
         if ((is_particle_[a] || is_particle_[b]) && !sc_.materials.hasPair(types_[a], types_[b]))
           throw core::ConfigError(file_ + ": pairs: no pair (" + deck_.atom_types[a] + ", " + deck_.atom_types[b] +
                                   ") for the LIGGGHTS deck");
+  }
+
+  /// The totals of the mapped effects, and the refusals that need the atom types.
+  void mapEffects() {
+    using Kind = dem::LiggghtsCounterpart::Kind;
+    for (const auto& e : effects_) {
+      switch (e.counterpart.kind) {
+        case Kind::kCapillaryBridge: {
+          if (capillary_)
+            refuse(file_, e.key + ".type", e.spec.type,
+                   "a second effect mapped onto washino/capillary/viscous (the first is " + capillary_->key +
+                       "): LIGGGHTS takes one surface tension and contact angle");
+          const auto* pp = pair(0, 0);
+          if (pp && pp->cohesion_energy_density_j_per_m3 > 0)
+            refuse(file_, e.key + ".type", e.spec.type,
+                   "effect '" + e.spec.type + "' needs cohesion washino/capillary/viscous between particles, and LIGGGHTS' pair gran "
+                   "takes one cohesion model: the linear cohesion of " + pairKey(0, 0) + " (cohesion_energy_density_j_per_m3 = " +
+                       num(pp->cohesion_energy_density_j_per_m3) + ") takes sjkr there; set it to 0 or leave the effect out");
+          capillary_ = &e;
+          break;
+        }
+        case Kind::kGeometryCohesion: geometry_cohesion_ += e.value(0); break;
+        case Kind::kGeometryFriction: geometry_friction_ += e.value(0); break;
+        case Kind::kNone: break;  // refused before
+      }
+    }
   }
 
   std::string pairKey(size_t a, size_t b) const { return "pairs[" + deck_.atom_types[a] + "," + deck_.atom_types[b] + "]"; }
@@ -335,6 +395,8 @@ class DeckBuilder {
     deck_.youngs_modulus_pa = youngs;
 
     auto particlePair = [&](size_t a, size_t b) { return is_particle_[a] && is_particle_[b]; };
+    // a particle against a wall or tool: where the geometry effects act (ours: every geometry contact)
+    auto geometryPair = [&](size_t a, size_t b) { return is_particle_[a] != is_particle_[b]; };
     // cohesion: sjkr's geometric lens pi a^2 instead of our area model; the energy density is scaled
     // by (our area / lens area) to first order in the overlap
     auto cohesionScale = [&](size_t a, size_t b) {
@@ -354,9 +416,13 @@ class DeckBuilder {
     auto get = [&](size_t a, size_t b, auto field) { const auto* p = pair(a, b); return p ? field(*p) : 0.0; };
     const auto e = [](const dem::PairParameters& p) { return p.restitution; };
     const auto mu = [](const dem::PairParameters& p) { return p.static_friction; };
+    const auto friction = [&](size_t a, size_t b) { return get(a, b, mu) + (geometryPair(a, b) ? geometry_friction_ : 0.0); };
     const auto mur = [](const dem::PairParameters& p) { return p.rolling_friction; };
     const auto k = [](const dem::PairParameters& p) { return p.cohesion_energy_density_j_per_m3; };
-    bool cohesion = false;
+    const auto cohesionDensity = [&](size_t a, size_t b) {
+      return get(a, b, k) * cohesionScale(a, b) + (geometryPair(a, b) ? geometry_cohesion_ : 0.0);
+    };
+    bool cohesion = geometry_cohesion_ > 0;
     const bool rolling = model.rolling_model != dem::RollingModel::kNone;
     const char* area_name = model.cohesion_area == dem::CohesionArea::kEdemOriginal ? "edem_original (2 pi Rc delta)"
                             : model.cohesion_area == dem::CohesionArea::kEdemV2 ? "edem_v2 (pi R* delta)" : "lens";
@@ -370,7 +436,8 @@ class DeckBuilder {
             "same e; LIGGGHTS also adds a normal dashpot from e, so dissipation is counted twice (docs/PHYSICS.md §1.3)");
         map(key + ".restitution", "coefficientMaxElasticStiffness" + t, p->restitution, 1.0 / (p->restitution * p->restitution),
             "k2/k1 = 1/e^2; Luding's k2 grows to it within the plasticity depth " + num(kPlasticityDepth) + " (ours constant)");
-        map(key + ".static_friction", "coefficientFriction" + t, p->static_friction, p->static_friction, "same");
+        map(key + ".static_friction", "coefficientFriction" + t, p->static_friction, friction(a, b),
+            geometryPair(a, b) && geometry_friction_ > 0 ? "same, plus the effects' friction increase (their rows)" : "same");
         if (rolling)
           map(key + ".rolling_friction", "coefficientRollingFriction" + t, p->rolling_friction, p->rolling_friction * rollingScale(a, b),
               model.rolling_model == dem::RollingModel::kEpsd
@@ -378,14 +445,16 @@ class DeckBuilder {
                   : std::string("cdt: x R_i/R* for equal spheres; one torque against the relative rolling instead of ours on each body against its own spin, "
                                 "which makes our bed looser and much stronger (docs/LIGGGHTS.md, Figures)"));
         map(key + ".cohesion_energy_density_j_per_m3", "cohesionEnergyDensity" + t, p->cohesion_energy_density_j_per_m3,
-            p->cohesion_energy_density_j_per_m3 * cohesionScale(a, b),
-            std::string("sjkr's lens area instead of ") + area_name + ": scaled by our area / lens area to first order in the overlap");
+            cohesionDensity(a, b),
+            std::string("sjkr's lens area instead of ") + area_name + ": scaled by our area / lens area to first order in the overlap" +
+                (geometryPair(a, b) && geometry_cohesion_ > 0 ? "; plus the effects' adhesion (their rows)" : ""));
         map(key + ".stiffness_factor", "(none: hooke kt = kn)", p->stiffness_factor, 1.0, "differs unless 1: LIGGGHTS' tangential stiffness is k1");
         map(key + ".damping_factor", "(none: dashpots from coefficientRestitution)", p->damping_factor, 0.0,
             "differs: LIGGGHTS damps normal and tangential motion by e, ours the tangential motion by this fraction of critical");
       }
     map("dem.model.damping_factor_mode", "(none)", static_cast<double>(model.damping_mode), 0.0,
         "LIGGGHTS always has the normal dashpot of e");
+    mapEffectRows([&](size_t a, size_t b) { return friction(a, b); }, [&](size_t a, size_t b) { return cohesionDensity(a, b); });
     o_ << "\n# ---- materials: atom types";
     for (size_t a = 0; a < n; ++a) o_ << " " << a + 1 << " = " << deck_.atom_types[a];
     o_ << "\n";
@@ -395,24 +464,37 @@ class DeckBuilder {
        << "# type pairs of two geometries never touch: restitution 1, the rest 0 there\n"
        << "fix m3  all property/global coefficientRestitution peratomtypepair "
        << typePairs([&](size_t a, size_t b) { return pair(a, b) ? get(a, b, e) : 1.0; }) << "\n"
-       << "fix m4  all property/global coefficientFriction peratomtypepair " << typePairs([&](size_t a, size_t b) { return get(a, b, mu); }) << "\n";
+       << "fix m4  all property/global coefficientFriction peratomtypepair " << typePairs(friction) << "\n";
     if (rolling)
       o_ << "fix m5  all property/global coefficientRollingFriction peratomtypepair "
          << typePairs([&](size_t a, size_t b) { return get(a, b, mur) * rollingScale(a, b); }) << "\n";
     if (cohesion)
       o_ << "fix m6  all property/global cohesionEnergyDensity peratomtypepair "
-         << typePairs([&](size_t a, size_t b) { return get(a, b, k) * cohesionScale(a, b); }) << "\n";
+         << typePairs(cohesionDensity) << "\n";
     o_ << "fix m7  all property/global characteristicVelocity scalar " << num(vchar) << "   # hooke k1 = our K1 (mapping.txt)\n"
        << "fix m8  all property/global coefficientMaxElasticStiffness peratomtypepair "
        << typePairs([&](size_t a, size_t b) { const double x = get(a, b, e); return x > 0 ? 1.0 / (x * x) : 1.0; }) << "\n"
        << "fix m9  all property/global coefficientAdhesionStiffness peratomtypepair " << typePairs([](size_t, size_t) { return 0.0; }) << "\n"
        << "fix m10 all property/global coefficientPlasticityDepth peratomtypepair "
        << typePairs([](size_t, size_t) { return kPlasticityDepth; }) << "\n";
-    model_ = "model hooke/hysteresis tangential history";
-    if (cohesion) model_ += " cohesion sjkr";
-    if (model.rolling_model == dem::RollingModel::kConstantTorque) model_ += " rolling_friction cdt";
-    if (model.rolling_model == dem::RollingModel::kEpsd) model_ += " rolling_friction epsd2";
-    o_ << "pair_style gran " << model_ << "\npair_coeff * *\n";
+    if (capillary_) {
+      o_ << "# " << capillary_->key << " " << capillary_->spec.type << " -> cohesion washino/capillary/viscous between particles (mapping.txt)\n"
+         << "fix m11 all property/global surfaceTension scalar " << num(capillarySurfaceTension()) << "   # gamma cos(theta)\n"
+         << "fix m12 all property/global contactAngle peratomtype" << repeated(" 0", n) << "\n"
+         << "fix m13 all property/global surfaceLiquidContentInitial scalar " << num(kCapillaryLiquidContent) << "\n"
+         << "fix m14 all property/global fluidViscosity scalar 0\n"
+         << "fix m15 all property/global minSeparationDistanceRatio scalar " << num(kWashinoMinSeparationRatio) << "\n"
+         << "fix m16 all property/global maxSeparationDistanceRatio scalar 1\n";
+    }
+    std::string rolling_model;
+    if (model.rolling_model == dem::RollingModel::kConstantTorque) rolling_model = " rolling_friction cdt";
+    if (model.rolling_model == dem::RollingModel::kEpsd) rolling_model = " rolling_friction epsd2";
+    // walls and tools: sjkr for the pair table's cohesion and the adhesion; between particles the
+    // capillary bridge takes the one cohesion model instead (refused while a particle pair has cohesion)
+    const std::string base = "model hooke/hysteresis tangential history";
+    wall_model_ = base + (cohesion ? " cohesion sjkr" : "") + rolling_model;
+    pair_model_ = capillary_ ? base + " cohesion washino/capillary/viscous" + rolling_model : wall_model_;
+    o_ << "pair_style gran " << pair_model_ << "\npair_coeff * *\n";
   }
 
   void writeBed() {
@@ -429,7 +511,7 @@ class DeckBuilder {
     const std::string x1 = "xplane " + num(b.box_m.x()), y1 = "yplane " + num(b.box_m.y());
     for (auto& p : planes) {
       const std::string where = p[1] ? p[1] : (std::string(p[0]) == "wx1" ? x1 : y1);
-      o_ << "fix " << p[0] << " all wall/gran " << model_ << " primitive type 2 " << where << "\n";
+      o_ << "fix " << p[0] << " all wall/gran " << wall_model_ << " primitive type 2 " << where << "\n";
     }
     const auto r = radii();
     std::string dist;
@@ -531,7 +613,7 @@ class DeckBuilder {
         if (xref.empty()) xref = "f_" + id + "[7]";
       }
     }
-    o_ << "fix tool_walls all wall/gran " << model_ << " mesh n_meshes " << job_.tools.size() << " meshes" << meshes << "\n"
+    o_ << "fix tool_walls all wall/gran " << wall_model_ << " mesh n_meshes " << job_.tools.size() << " meshes" << meshes << "\n"
        << "variable tool_step0 equal step\nvariable tool_s0 equal ${tool_step0}\n"
        << "variable tool_t equal (step-v_tool_s0)*dt\n";
     const auto& m = job_.motion;
@@ -663,7 +745,53 @@ class DeckBuilder {
     return o.str();
   }
 
-  std::string model_;
+  /// Mapping rows of the mapped effects: their parameters, the keywords they set and what differs.
+  template <class Friction, class Cohesion>
+  void mapEffectRows(Friction friction, Cohesion cohesion) {
+    using Kind = dem::LiggghtsCounterpart::Kind;
+    for (const auto& e : effects_) {
+      const std::string& note = e.counterpart.note;
+      for (size_t g = 1; g < types_.size(); ++g) {
+        const std::string t = "[1," + std::to_string(g + 1) + "]";
+        if (e.counterpart.kind == Kind::kGeometryCohesion)
+          map(e.param(0), "cohesionEnergyDensity" + t + " (added)", e.value(0), cohesion(0, g), "sum of the effects and the pair's: " + note);
+        if (e.counterpart.kind == Kind::kGeometryFriction)
+          map(e.param(0), "coefficientFriction" + t + " (added)", e.value(0), friction(0, g), "sum of the effects and the pair's: " + note);
+      }
+      if (e.counterpart.kind != Kind::kCapillaryBridge) continue;
+      // washino's overlap term delta sqrt(pi R* / (2 V_b)) between two spheres of the mean radius r
+      const double r = 0.5 * (sc_.bed.radius_min_m + sc_.bed.radius_max_m);
+      const double v_b = kWashinoBridgeFraction * 2.0 * (4.0 / 3.0 * kPi * r * r * r) * kCapillaryLiquidContent;
+      const double overlap_factor = r * std::sqrt(kPi * 0.5 * r / (2.0 * v_b));
+      map(e.param(0), "surfaceTension", e.value(0), capillarySurfaceTension(),
+          "gamma cos(theta) (contactAngle 0); the overlap term is " + num(overlap_factor) +
+              " delta / R between equal spheres (surfaceLiquidContentInitial); " + note);
+      map(e.param(1), "contactAngle", e.value(1), 0.0,
+          "0 at every atom type, cos(theta) in surfaceTension: LIGGGHTS 3.8.0 takes 0.5 theta_i theta_j as a pair's angle, "
+          "later versions the mean; 0 is the same in both");
+      map("(none)", "surfaceLiquidContentInitial", 0.0, kCapillaryLiquidContent,
+          "sets only washino's bridge volume V_b = 0.05 (V_i + V_j) s of the overlap term; equal in every particle, so a rupturing "
+          "bridge moves no liquid");
+      map("(none)", "maxSeparationDistanceRatio", 0.0, 1.0, "1: the bridge forms at contact and ruptures at separation, as ours");
+      map("(none)", "fluidViscosity", 0.0, 0.0, "no viscous bridge force (ours has none); minSeparationDistanceRatio " +
+          num(kWashinoMinSeparationRatio) + " enters only that");
+    }
+  }
+
+  /// Washino's surface tension: ours times cos(theta) (kDegToRad's comment) [N/m].
+  double capillarySurfaceTension() const { return capillary_->value(0) * std::cos(kDegToRad * capillary_->value(1)); }
+
+  static std::string repeated(const std::string& text, size_t times) {
+    std::string s;
+    for (size_t i = 0; i < times; ++i) s += text;
+    return s;
+  }
+
+  std::vector<MappedEffect> effects_;
+  const MappedEffect* capillary_ = nullptr;  // the effect on washino/capillary/viscous, if any
+  double geometry_cohesion_ = 0.0;           // [J/m^3] added at particle-geometry pairs
+  double geometry_friction_ = 0.0;           // added to coefficientFriction at particle-geometry pairs
+  std::string pair_model_, wall_model_;      // pair_style gran and fix wall/gran model strings
   double ins_top_ = 0.0;
 };
 

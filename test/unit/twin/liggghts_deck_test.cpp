@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -226,11 +227,11 @@ std::string refusal(const LiggghtsJob& job) {
 TEST(LiggghtsDeck, SettingsWithoutCounterpartAreRefusedByFileKeyAndValue) {
   LiggghtsJob job = tinyJob();
   dem::EffectSpec effect;
-  effect.type = "soil_tool_adhesion";
+  effect.type = "depth_compaction";
   job.scene.effects.push_back(effect);
-  EXPECT_EQ(refusal(job), std::string(kScene) + ": key 'dem.effects[0].type' = 'soil_tool_adhesion' is refused by the LIGGGHTS deck: "
-                                                "contact effects of our catalog have no LIGGGHTS-PUBLIC 3.8 contact model "
-                                                "(issue #16: catalog effects mapping)");
+  EXPECT_EQ(refusal(job).rfind(std::string(kScene) + ": key 'dem.effects[0].type' = 'depth_compaction' is refused by the LIGGGHTS deck: "
+                                                     "effect 'depth_compaction' has no LIGGGHTS-PUBLIC 3.8 counterpart: ", 0),
+            0u);
   job = tinyJob();
   job.scene.bed.particle_shape = "paper_clump";
   EXPECT_NE(refusal(job).find(std::string(kScene) + ": key 'bed.particle_shape' = 'paper_clump' is refused"), std::string::npos);
@@ -246,6 +247,171 @@ TEST(LiggghtsDeck, SettingsWithoutCounterpartAreRefusedByFileKeyAndValue) {
   job = tinyJob();
   job.scene.bed.wall_material = job.scene.bed.particle_material;
   EXPECT_NE(refusal(job).find("key 'bed.wall_material' = 'sandy_soil' is refused"), std::string::npos);
+}
+
+// ---- catalog effects (dem.effects): the counterpart each states, mapped or refused --------
+
+/// The tiny job with `effects` (type, parameters; the others at their defaults), in order.
+LiggghtsJob withEffects(LiggghtsJob job, const std::vector<std::pair<std::string, std::map<std::string, double>>>& effects) {
+  for (const auto& [type, params] : effects) job.scene.effects.push_back(dem::parseEffectSpec(type, params));
+  return job;
+}
+
+/// `job` with the linear cohesion of the pair (a, b) set to `k` [J/m^3].
+LiggghtsJob withPairCohesion(LiggghtsJob job, const std::string& a, const std::string& b, double k) {
+  auto& m = job.scene.materials;
+  dem::PairParameters p = m.pair(m.index(a), m.index(b));
+  p.cohesion_energy_density_j_per_m3 = k;
+  m.setPair(a, b, p);
+  return job;
+}
+
+/// The tiny job without the soil-soil linear cohesion: the capillary bridge needs its cohesion model.
+LiggghtsJob tinyJobWithoutParticleCohesion() { return withPairCohesion(tinyJob(), "sandy_soil", "sandy_soil", 0.0); }
+
+/// The mapping row of `ours` -> `liggghts` (fails the test when there is none or several).
+LiggghtsMapping row(const LiggghtsDeck& deck, const std::string& ours, const std::string& liggghts) {
+  std::vector<LiggghtsMapping> found;
+  for (const auto& r : deck.mapping)
+    if (r.ours == ours && r.liggghts == liggghts) found.push_back(r);
+  EXPECT_EQ(found.size(), 1u) << ours << " -> " << liggghts;
+  return found.empty() ? LiggghtsMapping{} : found.front();
+}
+
+TEST(LiggghtsEffects, EveryCatalogEffectStatesItsCounterpart) {
+  using Kind = dem::LiggghtsCounterpart::Kind;
+  const std::map<std::string, std::pair<Kind, size_t>> decided = {
+      {"capillary_cohesion", {Kind::kCapillaryBridge, 2}}, {"soil_tool_adhesion", {Kind::kGeometryCohesion, 1}},
+      {"soil_tool_friction", {Kind::kGeometryFriction, 1}}, {"depth_compaction", {Kind::kNone, 0}},
+      {"rate_dependent_damping", {Kind::kNone, 0}}};
+  const std::string fallback = "the effect states no LIGGGHTS counterpart";  // ContactEffect's default
+  for (const auto& r : dem::contactEffectRegistry()) {
+    const auto effect = r.make();
+    const dem::LiggghtsCounterpart c = effect->liggghtsCounterpart();
+    ASSERT_EQ(decided.count(r.type), 1u) << r.type << ": a catalog effect without a decided LIGGGHTS counterpart";
+    EXPECT_EQ(c.kind, decided.at(r.type).first) << r.type;
+    ASSERT_EQ(c.parameters.size(), decided.at(r.type).second) << r.type;
+    for (const auto& name : c.parameters) {
+      const auto params = effect->parameters();
+      EXPECT_TRUE(std::any_of(params.begin(), params.end(), [&](const dem::EffectParameter& p) { return p.name == name; }))
+          << r.type << ": its counterpart reads '" << name << "', which is not one of its parameters";
+    }
+    EXPECT_GT(c.note.size(), 40u) << r.type << ": the counterpart says what differs, or why there is none";
+    EXPECT_EQ(c.note.find(fallback), std::string::npos) << r.type << " keeps the default (no counterpart stated)";
+  }
+}
+
+TEST(LiggghtsEffects, CapillaryCohesionBecomesWashinoBetweenParticles) {
+  const LiggghtsDeck deck =
+      makeLiggghtsDeck(withEffects(tinyJobWithoutParticleCohesion(), {{"capillary_cohesion", {{"surface_tension_n_per_m", 25.0}, {"contact_angle_deg", 20.0}}}}));
+  const std::string& in = deck.files.at("in.scene");
+  // washino between particles; walls and the tool keep sjkr for the pair table's soil-wall cohesion
+  EXPECT_EQ(lines(in, "pair_style"),
+            (std::vector<std::string>{"pair_style gran model hooke/hysteresis tangential history cohesion washino/capillary/viscous rolling_friction cdt"}));
+  const auto walls = lines(in, "fix w");
+  ASSERT_EQ(walls.size(), 5u);
+  for (const auto& w : walls) EXPECT_NE(w.find("wall/gran model hooke/hysteresis tangential history cohesion sjkr rolling_friction cdt primitive"), std::string::npos) << w;
+  EXPECT_NE(in.find("fix tool_walls all wall/gran model hooke/hysteresis tangential history cohesion sjkr rolling_friction cdt mesh"), std::string::npos);
+  // washino in contact: 2 pi R* gamma_L cos(theta_L) (1 + delta sqrt(pi R* / (2 V_b))); theta_L = 0 at every
+  // type (3.8.0 and later versions combine two types' angles differently), gamma_L = gamma cos(theta)
+  const auto p = properties(in);
+  const double gamma_l = 25.0 * std::cos(20.0 * M_PI / 180.0);
+  ASSERT_EQ(p.at("surfaceTension").size(), 1u);
+  EXPECT_NEAR(p.at("surfaceTension")[0], gamma_l, 1e-8);
+  EXPECT_EQ(p.at("contactAngle"), (std::vector<double>{0.0, 0.0}));  // degrees, per atom type
+  EXPECT_EQ(p.at("fluidViscosity"), (std::vector<double>{0.0}));       // no viscous bridge force
+  EXPECT_EQ(p.at("maxSeparationDistanceRatio"), (std::vector<double>{1.0}));  // ruptures at separation
+  EXPECT_EQ(p.at("minSeparationDistanceRatio"), (std::vector<double>{1.01}));
+  EXPECT_EQ(p.at("surfaceLiquidContentInitial"), (std::vector<double>{10.0}));
+  EXPECT_EQ(p.at("cohesionEnergyDensity"), (std::vector<double>{0.0, 4.0e5, 4.0e5, 0.0}));
+  // V_b = 0.05 (V_i + V_j) s with s = 10: the overlap term is sqrt(3)/4 delta / R between equal spheres
+  const LiggghtsMapping gamma = row(deck, "dem.effects[0].params.surface_tension_n_per_m", "surfaceTension");
+  EXPECT_EQ(gamma.our_value, 25.0);
+  EXPECT_NEAR(gamma.liggghts_value, gamma_l, 1e-8);
+  EXPECT_NE(gamma.relation.find("0.4330127019 delta / R between equal spheres"), std::string::npos) << gamma.relation;
+  const LiggghtsMapping angle = row(deck, "dem.effects[0].params.contact_angle_deg", "contactAngle");
+  EXPECT_EQ(angle.our_value, 20.0);
+  EXPECT_EQ(angle.liggghts_value, 0.0);
+  EXPECT_EQ(row(deck, "(none)", "maxSeparationDistanceRatio").liggghts_value, 1.0);
+  EXPECT_NE(deck.files.at("mapping.txt").find("dem.effects[0].params.surface_tension_n_per_m\tsurfaceTension\t25\t23.49231552\tgamma cos(theta)"),
+            std::string::npos);
+  // a scene without any linear cohesion: no cohesion model at walls and tools
+  LiggghtsJob dry = tinyJobWithoutParticleCohesion();
+  dry = withPairCohesion(dry, "sandy_soil", "wall_and_tools", 0.0);
+  const std::string dry_in = makeLiggghtsDeck(withEffects(dry, {{"capillary_cohesion", {{"surface_tension_n_per_m", 5.0}}}})).files.at("in.scene");
+  EXPECT_NE(dry_in.find("fix wz0 all wall/gran model hooke/hysteresis tangential history rolling_friction cdt primitive"), std::string::npos);
+  EXPECT_EQ(properties(dry_in).count("cohesionEnergyDensity"), 0u);
+  EXPECT_EQ(properties(dry_in).at("surfaceTension"), (std::vector<double>{5.0}));  // the default angle 0: cos = 1
+}
+
+TEST(LiggghtsEffects, CapillaryCohesionIsRefusedBesideParticleCohesionAndTwice) {
+  const std::string head = std::string(kScene) + ": key 'dem.effects[0].type' = 'capillary_cohesion' is refused by the LIGGGHTS deck: ";
+  EXPECT_EQ(refusal(withEffects(tinyJob(), {{"capillary_cohesion", {{"surface_tension_n_per_m", 5.0}}}})),
+            head + "effect 'capillary_cohesion' needs cohesion washino/capillary/viscous between particles, and LIGGGHTS' pair gran "
+                   "takes one cohesion model: the linear cohesion of pairs[sandy_soil,sandy_soil] (cohesion_energy_density_j_per_m3 = "
+                   "400000) takes sjkr there; set it to 0 or leave the effect out");
+  EXPECT_EQ(refusal(withEffects(tinyJobWithoutParticleCohesion(), {{"soil_tool_friction", {}},
+                                                                   {"capillary_cohesion", {{"surface_tension_n_per_m", 5.0}}},
+                                                                   {"capillary_cohesion", {{"surface_tension_n_per_m", 2.0}}}})),
+            std::string(kScene) + ": key 'dem.effects[2].type' = 'capillary_cohesion' is refused by the LIGGGHTS deck: a second effect "
+                                  "mapped onto washino/capillary/viscous (the first is dem.effects[1]): LIGGGHTS takes one surface "
+                                  "tension and contact angle");
+}
+
+TEST(LiggghtsEffects, SoilToolAdhesionAddsToTheGeometryCohesion) {
+  // ours F = k_a 2 pi R delta at every wall and tool contact; sjkr's lens there pi (2 R delta - delta^2): k_a x 1, added
+  LiggghtsDeck deck = makeLiggghtsDeck(withEffects(tinyJob(), {{"soil_tool_adhesion", {{"energy_density_j_per_m3", 1.5e5}}}}));
+  EXPECT_EQ(properties(deck.files.at("in.scene")).at("cohesionEnergyDensity"), (std::vector<double>{8.0e5, 5.5e5, 5.5e5, 0.0}));
+  LiggghtsMapping r = row(deck, "dem.effects[0].params.energy_density_j_per_m3", "cohesionEnergyDensity[1,2] (added)");
+  EXPECT_EQ(r.our_value, 1.5e5);
+  EXPECT_EQ(r.liggghts_value, 5.5e5);
+  EXPECT_NE(r.relation.find("smaller by delta / (2 R)"), std::string::npos) << r.relation;
+  EXPECT_NE(row(deck, "pairs[sandy_soil,wall_and_tools].cohesion_energy_density_j_per_m3", "cohesionEnergyDensity[1,2]").relation.find(
+                "plus the effects' adhesion"),
+            std::string::npos);
+  // independent of the pair table's cohesion area (edem_v2 halves the pair's k, not k_a); two effects add up
+  LiggghtsJob job = withEffects(tinyJob(), {{"soil_tool_adhesion", {{"energy_density_j_per_m3", 1.0e5}}},
+                                            {"soil_tool_adhesion", {{"energy_density_j_per_m3", 0.5e5}}}});
+  job.scene.simulation.model.cohesion_area = dem::CohesionArea::kEdemV2;
+  EXPECT_EQ(properties(makeLiggghtsDeck(job).files.at("in.scene")).at("cohesionEnergyDensity"), (std::vector<double>{2.0e5, 3.5e5, 3.5e5, 0.0}));
+  // no linear cohesion anywhere: the adhesion alone brings sjkr in
+  job = withPairCohesion(withPairCohesion(tinyJob(), "sandy_soil", "sandy_soil", 0.0), "sandy_soil", "wall_and_tools", 0.0);
+  deck = makeLiggghtsDeck(withEffects(job, {{"soil_tool_adhesion", {{"energy_density_j_per_m3", 2.0e4}}}}));
+  EXPECT_EQ(lines(deck.files.at("in.scene"), "pair_style")[0],
+            "pair_style gran model hooke/hysteresis tangential history cohesion sjkr rolling_friction cdt");
+  EXPECT_EQ(properties(deck.files.at("in.scene")).at("cohesionEnergyDensity"), (std::vector<double>{0.0, 2.0e4, 2.0e4, 0.0}));
+}
+
+TEST(LiggghtsEffects, SoilToolFrictionRaisesTheGeometryFrictionOfWallsAndEveryTool) {
+  // a second tool of its own material: atom type 3; the effect acts at every particle-geometry pair
+  LiggghtsJob job = withEffects(tinyJob(), {{"soil_tool_friction", {{"friction_increase", 0.3}}}});
+  job.tools.push_back({"plate", dem::TriangleMesh::box({-0.005, -0.01, 0.04}, {0.0, 0.01, 0.05}), false, "displacement_sensor"});
+  const LiggghtsDeck deck = makeLiggghtsDeck(job);
+  ASSERT_EQ(deck.atom_types, (std::vector<std::string>{"sandy_soil", "wall_and_tools", "displacement_sensor"}));
+  // [soil-soil, soil-wall, soil-plate; wall-soil, wall-wall (no pair), wall-plate (geometry: unchanged); plate-...]
+  EXPECT_EQ(properties(deck.files.at("in.scene")).at("coefficientFriction"),
+            (std::vector<double>{0.49, 1.0, 0.8, 1.0, 0.0, 0.5, 0.8, 0.5, 0.0}));
+  const LiggghtsMapping wall = row(deck, "dem.effects[0].params.friction_increase", "coefficientFriction[1,2] (added)");
+  EXPECT_EQ(wall.our_value, 0.3);
+  EXPECT_EQ(wall.liggghts_value, 1.0);
+  EXPECT_NE(wall.relation.find("equal in sustained sliding while loading"), std::string::npos) << wall.relation;
+  EXPECT_EQ(row(deck, "dem.effects[0].params.friction_increase", "coefficientFriction[1,3] (added)").liggghts_value, 0.8);
+  EXPECT_EQ(row(deck, "pairs[sandy_soil,wall_and_tools].static_friction", "coefficientFriction[1,2]").liggghts_value, 1.0);
+  EXPECT_EQ(row(deck, "pairs[sandy_soil,sandy_soil].static_friction", "coefficientFriction[1,1]").relation, "same");
+}
+
+TEST(LiggghtsEffects, EffectsWithoutCounterpartAreRefusedWithTheirReason) {
+  for (const std::string type : {"depth_compaction", "rate_dependent_damping"}) {
+    const std::string note = dem::makeContactEffect(type)->liggghtsCounterpart().note;
+    // after a mapped effect: the index is the refused one's
+    EXPECT_EQ(refusal(withEffects(tinyJob(), {{"soil_tool_friction", {{"friction_increase", 0.1}}}, {type, {}}})),
+              std::string(kScene) + ": key 'dem.effects[1].type' = '" + type + "' is refused by the LIGGGHTS deck: effect '" + type +
+                  "' has no LIGGGHTS-PUBLIC 3.8 counterpart: " + note);
+  }
+  EXPECT_NE(dem::makeContactEffect("depth_compaction")->liggghtsCounterpart().note.find("one value per atom-type pair"), std::string::npos);
+  const std::string damping = dem::makeContactEffect("rate_dependent_damping")->liggghtsCounterpart().note;
+  EXPECT_NE(damping.find("tangential viscous force that ours lacks"), std::string::npos) << damping;
+  EXPECT_NE(damping.find("pair gran only"), std::string::npos) << damping;
 }
 
 TEST(LiggghtsDeck, JobErrorsNameWhatIsWrong) {
@@ -384,6 +550,82 @@ TEST(LiggghtsRun, TinyDeckRunsAtTwoRanksAndItsForceReadsBack) {
   EXPECT_EQ(csv.rfind("t_s,x_ref_m,fx_n,fy_n,fz_n\n", 0), 0u);
   EXPECT_TRUE(fs::is_regular_file(dir / LiggghtsDeck::kDumpFile));
   removeDir(dir);
+}
+
+/// Mean force against +x (Fx < 0: draught) over the second half of the tool phase of `job`, run at 1 rank [N].
+double secondHalfFx(const LiggghtsJob& job, const std::string& name) {
+  const LiggghtsDeck deck = makeLiggghtsDeck(job);
+  const fs::path dir = freshDir(name);
+  writeLiggghtsDeck(deck, dir.string());
+  const LiggghtsRunResult run = runLiggghts(dir.string(), 1);
+  const auto rows = readLiggghtsForce((dir / LiggghtsDeck::kForceFile).string());
+  // one row fewer where the settling ends off the rows' step grid (fix ave/time counts absolute steps)
+  EXPECT_GE(static_cast<int64_t>(rows.size()), deck.forceRows() - 1) << name;
+  double fx = 0.0;
+  for (size_t i = rows.size() / 2; i < rows.size(); ++i) fx += rows[i].force_n.x() / (rows.size() - rows.size() / 2);
+  std::printf("LIGGGHTS %s at 1 rank: %.1f s wall, second-half Fx %.3f N\n", name.c_str(), run.wall_s, fx);
+  removeDir(dir);
+  return fx;
+}
+
+TEST(LiggghtsRun, CapillaryCohesionRaisesTheTineDraughtAtOneRank) {
+  if (!haveLiggghts()) {
+    GTEST_SKIP() << "liggghts or mpirun not on PATH (Debian packages liggghts, openmpi-bin: scripts/install_deps.sh)";
+  }
+  // the bridges (2 pi R* gamma = 0.11 N between two spheres, 2.5 times a sphere's weight) bind the
+  // bed: the tine pulls more soil, against more resistance, than without them. The tine goes 30 mm
+  // (its first 7 mm cross the cleared hole): the second half is all in the soil front. Measured on
+  // this bed and on seed 7: 1.9-2.2 times the draught without the effect.
+  LiggghtsJob base = tinyJobWithoutParticleCohesion();
+  base.tool_time_s = 0.06;
+  const double dry = secondHalfFx(base, "capillary_off");
+  const double moist = secondHalfFx(withEffects(base, {{"capillary_cohesion", {{"surface_tension_n_per_m", 5.0}}}}), "capillary_on");
+  EXPECT_LT(dry, 0.0);
+  EXPECT_LT(moist, 1.5 * dry) << "draught with capillary cohesion " << -moist << " N, without " << -dry << " N";
+}
+
+/// Fx of the first of two equal spheres (radius 7 mm, overlap 10 um, at rest) under the deck's
+/// washino settings with surfaceTension `gamma` (contactAngle 0), from LIGGGHTS at `run 0` [N].
+double twoSphereFx(double gamma) {
+  const fs::path dir = freshDir("two_spheres_" + std::to_string(static_cast<int>(gamma)));
+  fs::create_directories(dir);
+  std::ofstream(dir / "in.two")
+      << "atom_style granular\natom_modify map array\nboundary f f f\nnewton off\ncommunicate single vel yes\nunits si\n"
+         "region domain block -0.05 0.05 -0.05 0.05 -0.05 0.05 units box\ncreate_box 1 domain\nneighbor 0.002 bin\nhard_particles yes\n"
+         "fix m1 all property/global youngsModulus peratomtype 2.1e9\nfix m2 all property/global poissonsRatio peratomtype 0.4\n"
+         "fix m3 all property/global coefficientRestitution peratomtypepair 1 0.6\n"
+         "fix m4 all property/global coefficientFriction peratomtypepair 1 0.49\n"
+         "fix m7 all property/global characteristicVelocity scalar 1.0\n"
+         "fix m8 all property/global coefficientMaxElasticStiffness peratomtypepair 1 2.78\n"
+         "fix m9 all property/global coefficientAdhesionStiffness peratomtypepair 1 0\n"
+         "fix m10 all property/global coefficientPlasticityDepth peratomtypepair 1 1e-4\n"
+         "fix m11 all property/global surfaceTension scalar " << gamma << "\n"
+         "fix m12 all property/global contactAngle peratomtype 0\n"
+         "fix m13 all property/global surfaceLiquidContentInitial scalar 10\nfix m14 all property/global fluidViscosity scalar 0\n"
+         "fix m15 all property/global minSeparationDistanceRatio scalar 1.01\n"
+         "fix m16 all property/global maxSeparationDistanceRatio scalar 1\n"
+         "pair_style gran model hooke/hysteresis tangential history cohesion washino/capillary/viscous\npair_coeff * *\n"
+         "create_atoms 1 single 0 0 0 units box\ncreate_atoms 1 single 0.01399 0 0 units box\n"
+         "set atom * diameter 0.014 density 2900\ntimestep 1e-7\nvariable fx1 equal fx[1]\nrun 0\nprint \"soilbin fx ${fx1}\"\n";
+  EXPECT_EQ(std::system(("cd " + dir.string() + " && liggghts -in in.two -echo none -log none > screen.txt 2>&1").c_str()), 0)
+      << readFile(dir / "screen.txt");
+  const std::string screen = readFile(dir / "screen.txt");
+  const size_t at = screen.find("soilbin fx ");
+  EXPECT_NE(at, std::string::npos) << screen;
+  removeDir(dir);
+  return at == std::string::npos ? 0.0 : std::stod(screen.substr(at + 11));
+}
+
+TEST(LiggghtsRun, WashinoBridgeInContactIsOursPlusItsOverlapTerm) {
+  if (!haveLiggghts()) {
+    GTEST_SKIP() << "liggghts or mpirun not on PATH (Debian packages liggghts, openmpi-bin: scripts/install_deps.sh)";
+  }
+  // the bridge's pull on sphere 1 (towards +x): 2 pi R* gamma (1 + delta sqrt(pi R* / (2 V_b))),
+  // V_b = 0.05 (V_1 + V_2) x 10 (the deck's liquid content)
+  const double r = 0.007, r_star = 0.5 * r, delta = 1e-5, v_b = 0.05 * 2.0 * (4.0 / 3.0 * M_PI * r * r * r) * 10.0;
+  const double expected = 2.0 * M_PI * r_star * 5.0 * (1.0 + delta * std::sqrt(M_PI * r_star / (2.0 * v_b)));
+  EXPECT_NEAR(twoSphereFx(5.0) - twoSphereFx(0.0), expected, 1e-6 * expected);
+  EXPECT_NEAR(delta * std::sqrt(M_PI * r_star / (2.0 * v_b)), std::sqrt(3.0) / 4.0 * delta / r, 1e-12);  // mapping.txt's factor
 }
 
 TEST(LiggghtsRun, DeckErrorQuotesLiggghtsErrorLineAndTheJobFolder) {
