@@ -3,6 +3,8 @@
 // test scene equals its golden files, each mapped keyword holds the value the mapping of
 // docs/LIGGGHTS.md gives, settings with no counterpart are refused naming file, key and value,
 // and (when liggghts and mpirun are installed) the deck runs at 2 ranks and its force reads back.
+// The catalog effects: the counterpart each states, the keywords and values of the mapped ones,
+// the refusals of the others, and LIGGGHTS runs of the capillary bridge (two spheres; the tine).
 // The cluster half (README.md "On a cluster"): the SLURM script key by key, the time limit's
 // form, and a job folder brought back (--collect) as the run record of the direct run, refused
 // for other inputs and named when an output is missing.

@@ -9,7 +9,8 @@
 ///     every parameter with unit, range and default; `configure()` receives validated values
 ///     once before the run; `accumulate()` receives touching contacts as a batch (structure
 ///     of arrays), so the virtual call stays out of the inner loop, and adds its force on
-///     particle i for each contact; `contacts()` says which contacts it acts on.
+///     particle i for each contact; `contacts()` says which contacts it acts on;
+///     `liggghtsCounterpart()` what the LIGGGHTS deck maps it onto, or why nothing.
 ///  2. Add `{"<name>", &make<Name>Effect, "<one-line summary>"},` to the table in
 ///     `effects/registry.cpp` and declare the factory in `effects/registry.h`.
 ///  3. Users enable it in YAML: `dem.effects: [{type: <name>, params: {key: value}}]`;
