@@ -10,7 +10,9 @@
 ///
 /// The mapping of our settings onto LIGGGHTS keywords is listed in docs/LIGGGHTS.md and in
 /// the deck's `mapping.txt`; every setting with no LIGGGHTS counterpart is refused with a
-/// LiggghtsRefusal naming the file, the key and the value.
+/// LiggghtsRefusal naming the file, the key and the value. A catalog effect (`dem.effects`) is
+/// mapped, or refused with its reason, from the counterpart it states itself
+/// (dem::ContactEffect::liggghtsCounterpart()).
 
 #include <Eigen/Core>
 
