@@ -41,12 +41,21 @@ EXTRA=()
 [ -z "$SENSOR_YIELD_PA" ] || EXTRA+=(--sensor-yield-pa "$SENSOR_YIELD_PA")
 /usr/bin/python3 bench/paper/make_configs.py "$WORK/config" --length-m "$LENGTH_M" --width-m "$WIDTH_M" \
   --ahead-m "$AHEAD_M" --replay-time-step-s "$STEP_S" --threads "$THREADS" --bed-cache "$WORK/beds" "${EXTRA[@]}"
+# A pass that fails (a DEM blow-up) does not stop the others: soilbin twin keeps its rows up to
+# the blow-up in TOOL.run.part.blowup.yaml, the table shows them, and the bench exits 1.
+failed=0
 for tool in $TOOLS; do
   if [ ! -f "$WORK/$tool.run.yaml" ]; then
     echo "== $tool: soilbin twin (progress in $WORK/$tool.log)"
-    "$BIN/soilbin" twin "$BAG" --scenario "$WORK/config/$tool.yaml" --out "$WORK/$tool.run.part.yaml" \
-      > "$WORK/$tool.cost.txt" 2> "$WORK/$tool.log" || { tail -5 "$WORK/$tool.log" >&2; exit 1; }
-    mv "$WORK/$tool.run.part.yaml" "$WORK/$tool.run.yaml"
+    rm -f "$WORK/$tool.run.part.blowup.yaml"
+    if "$BIN/soilbin" twin "$BAG" --scenario "$WORK/config/$tool.yaml" --out "$WORK/$tool.run.part.yaml" \
+        > "$WORK/$tool.cost.txt" 2> "$WORK/$tool.log"; then
+      mv "$WORK/$tool.run.part.yaml" "$WORK/$tool.run.yaml"
+    else
+      tail -3 "$WORK/$tool.log" >&2
+      failed=1
+    fi
   fi
 done
 /usr/bin/python3 bench/paper/summarize.py "$WORK" $TOOLS
+exit $failed

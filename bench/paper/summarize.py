@@ -65,10 +65,18 @@ def main():
     plots = {}
     for tool in tools:
         path = os.path.join(work, tool + ".run.yaml")
+        blown = os.path.join(work, tool + ".run.part.blowup.yaml")  # soilbin twin keeps the rows up to a blow-up
+        if not os.path.exists(path) and os.path.exists(blown):
+            path = blown
         if not os.path.exists(path):
             rows.append((tool, "not run", "", ""))
             continue
         data, meta = load_run(path)
+        blew_up = "blow_up_time_s" in meta
+        if blew_up:
+            rows.append((f"{tool}: DEM blow-up", f"at t = {meta['blow_up_time_s']:.3f} s, cart x {data['x_m'][-1]:.3f} m: "
+                         f"the rows below end there ({os.path.basename(path)}; the reason: {tool}.log)",
+                         "the whole pass", "MISSED"))
         c = cost(os.path.join(work, tool + ".cost.txt"))
         start = meta.get("box_start_bin_x_m", 0.0)
         keep = [k for k, v in enumerate(data["x_m"]) if v - start >= 0]  # the record's rest row at bin x 0 lies before the box
@@ -84,18 +92,19 @@ def main():
                      f"{meta.get('bulk_density_kg_per_m3', 0):.0f} kg/m^3 (away from the walls "
                      f"{meta.get('core_bulk_density_kg_per_m3', 0):.0f})", f"{PAPER['bulk_density']:.0f} kg/m^3 (within 5 %)",
                      verdict(abs(meta.get("bulk_density_kg_per_m3", 0) / PAPER["bulk_density"] - 1) <= TARGETS["bulk_density_rel"])))
-        cached = c["prepare_s"] < 5.0
-        rows.append((f"{tool}: bed and tool ready", "read from the cache (not timed here)" if cached else
+        cached = c["prepare_s"] < 5.0 or c["prepare_s"] != c["prepare_s"]  # (nan: no cost line after a blow-up)
+        rows.append((f"{tool}: bed and tool ready", "not timed here (read from the cache, or the run blew up)" if cached else
                      f"{c['prepare_s']:.0f} s (deposition, trench and sensor, tool)",
                      f"<= {TARGETS['bed_build_s']:.0f} s per seed", "" if cached else verdict(c["prepare_s"] <= TARGETS["bed_build_s"])))
         wall_target = TARGETS[tool + "_wall_s"]
-        rows.append((f"{tool}: replay wall time", f"{c['wall_s']:.0f} s for {length:.2f} m of travel "
-                     f"({c['steps']:.0f} steps, time step {meta.get('time_step_s', 0):.3g} s)",
-                     f"<= {wall_target:.0f} s for 3 m",
-                     verdict(c["wall_s"] * 3.0 / max(length, 1e-9) <= wall_target) +
-                     f" (x{c['wall_s'] * 3.0 / max(length, 1e-9) / wall_target:.2f} of the target, scaled to 3 m)"))
-        rows.append((f"{tool}: speed", f"{c['rate']:.3g} sphere-steps/s, {c['active_rate']:.3g} active; "
-                     f"{c['active']:.0f} of {c['spheres']:.0f} spheres active on average", "", ""))
+        if not blew_up:
+            rows.append((f"{tool}: replay wall time", f"{c['wall_s']:.0f} s for {length:.2f} m of travel "
+                         f"({c['steps']:.0f} steps, time step {meta.get('time_step_s', 0):.3g} s)",
+                         f"<= {wall_target:.0f} s for 3 m",
+                         verdict(c["wall_s"] * 3.0 / max(length, 1e-9) <= wall_target) +
+                         f" (x{c['wall_s'] * 3.0 / max(length, 1e-9) / wall_target:.2f} of the target, scaled to 3 m)"))
+            rows.append((f"{tool}: speed", f"{c['rate']:.3g} sphere-steps/s, {c['active_rate']:.3g} active; "
+                         f"{c['active']:.0f} of {c['spheres']:.0f} spheres active on average", "", ""))
         if tool == "hp":
             area = PAPER["hp_cone_area_m2"]
             rows.append(("hp: CPR", f"steady {steady / area / 1e3:.0f} kPa (x {lo:.2f}-{hi:.2f} m), last third "
@@ -106,14 +115,26 @@ def main():
                 d = ((sx[-1] - sx[0]) * 1e3, (sz[-1] - sz[0]) * 1e3, (sy[-1] - sy[0]) * 1e3)
                 moved = next((xi for xi, a, b, cc in zip(x, sx, sy, sz)
                               if ((a - sx[0]) ** 2 + (b - sy[0]) ** 2 + (cc - sz[0]) ** 2) ** 0.5 > 0.005), None)
-                rows.append(("hp: sensor end displacement", f"{d[0]:.1f} ahead, {d[1]:.1f} up, {d[2]:.1f} left (mm)",
-                             "441.4 ahead, 18.7 up, 40.7 left",
-                             verdict(abs(d[0] / PAPER["sensor_mm"][0] - 1) <= TARGETS["sensor_forward_rel"]) +
+                rows.append(("hp: sensor at the blow-up" if blew_up else "hp: sensor end displacement",
+                             f"{d[0]:.1f} ahead, {d[1]:.1f} up, {d[2]:.1f} left (mm)", "441.4 ahead, 18.7 up, 40.7 left",
+                             ("MISSED (the pass did not end)" if blew_up else
+                              verdict(abs(d[0] / PAPER["sensor_mm"][0] - 1) <= TARGETS["sensor_forward_rel"])) +
                              f" (forward {d[0] / PAPER['sensor_mm'][0] * 100:.0f} % of the paper's)"))
                 sensor_box_x = sx[0] - start
                 rows.append(("hp: sensor starts moving", "never" if moved is None else
                              f"at {moved * 1e3:.0f} mm of HP travel ({(sensor_box_x - moved) * 1e3:.0f} mm before the tip reaches it)",
                              "after 1000 mm of HP travel (sensor at 1500 mm)", ""))
+                # the paper's sequence: carried forward and up with the pile, pushed to one side (at
+                # 2000 mm of a 3000 mm pass, 500 mm past the sensor), left behind, falls into the furrow
+                side = max(range(len(sy)), key=lambda k: abs(sy[k] - sy[0]))
+                dx_end = sx[-1] - sx[0]
+                left = next((k for k in range(len(sx)) if abs(sx[k] - sx[0] - dx_end) < 0.005), len(sx) - 1)
+                peak_up = max(sz) - sz[0]
+                rows.append(("hp: sensor sequence", f"highest {peak_up * 1e3:.1f} mm up; furthest aside "
+                             f"{(sy[side] - sy[0]) * 1e3:.1f} mm with the tip {(x[side] - sensor_box_x) * 1e3:.0f} mm past "
+                             f"it; left behind (within 5 mm of its end x) with the tip {(x[left] - sensor_box_x) * 1e3:.0f} mm past it, "
+                             f"then {(sz[-1] - sz[left]) * 1e3:+.1f} mm in z",
+                             "forward and up, aside with the tip ~500 mm past it, left behind, falls back", ""))
                 plots["sensor"] = (sx, sy, sz, x)
         else:
             rows.append(("sweep: draught", f"steady {steady:.0f} N (x {lo:.2f}-{hi:.2f} m), last third {end:.0f} N "

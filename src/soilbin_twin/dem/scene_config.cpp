@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "soilbin_twin/dem/scene_config.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -225,7 +226,7 @@ SceneConfig loadSceneConfig(const std::string& path) {
   return loadSceneConfigString(ss.str(), path, dirOf(path));
 }
 
-std::string bedConfigText(const SceneConfig& sc) {
+std::string bedConfigText(const SceneConfig& sc, const std::vector<std::string>& extra_materials) {
   std::ostringstream o;
   o.precision(17);
   const auto& s = sc.simulation;
@@ -234,17 +235,26 @@ std::string bedConfigText(const SceneConfig& sc) {
     << " skin " << s.neighbor_skin_m << " model " << static_cast<int>(s.model.damping_mode) << " "
     << static_cast<int>(s.model.cohesion_area) << " " << static_cast<int>(s.model.rolling_model)
     << " sort " << s.spatial_sort_interval << "\n";
+  // only the materials that take part: the bed's particles and walls (a sensor's material
+  // does not change a bed deposited without it), and those the caller adds
   const auto& m = sc.materials;
+  std::vector<char> part(m.size(), 0);
   for (int a = 0; a < m.size(); ++a) {
+    const std::string& name = m.material(a).name;
+    part[a] = name == sc.bed.particle_material || name == sc.bed.wall_material ||
+              std::find(extra_materials.begin(), extra_materials.end(), name) != extra_materials.end();
+  }
+  for (int a = 0; a < m.size(); ++a) {
+    if (!part[a]) continue;
     const auto& x = m.material(a);
     o << "mat " << x.name << " " << x.density_kg_per_m3 << " " << x.youngs_modulus_pa << " " << x.shear_modulus_pa << " "
       << x.poisson_ratio << " " << x.yield_strength_pa << "\n";
   }
   for (int a = 0; a < m.size(); ++a)
     for (int b = a; b < m.size(); ++b)
-      if (m.hasPair(a, b)) {
+      if (part[a] && part[b] && m.hasPair(a, b)) {
         const auto& p = m.pair(a, b);
-        o << "pair " << a << " " << b << " " << p.restitution << " " << p.static_friction << " " << p.rolling_friction << " "
+        o << "pair " << m.material(a).name << " " << m.material(b).name << " " << p.restitution << " " << p.static_friction << " " << p.rolling_friction << " "
           << p.damping_factor << " " << p.stiffness_factor << " " << p.cohesion_energy_density_j_per_m3 << "\n";
       }
   for (const auto& e : sc.effects) {

@@ -74,10 +74,13 @@ SceneConfig loadSceneConfigString(const std::string& yaml, const std::string& so
 /// Reads the `dem:` section of `root` into `scene` (materials, pairs, model, effects).
 void readDemSection(const core::ConfigNode& dem, const std::string& base_dir, SceneConfig& scene);
 
-/// 64-bit key of everything that determines a deposited bed (engine settings, materials,
-/// pairs, effects, bed), FNV-1a of a canonical text; a checkpoint is valid only for its key.
+/// 64-bit key of everything that determines a deposited bed (engine settings, the bed's
+/// particle and wall materials and their pairs, effects, bed), FNV-1a of a canonical text;
+/// a checkpoint is valid only for its key. Other materials of the table (the sensor's) do
+/// not enter: changing them reuses the bed.
 uint64_t bedConfigKey(const SceneConfig& scene);
-/// The canonical text hashed by bedConfigKey (for diagnostics).
-std::string bedConfigText(const SceneConfig& scene);
+/// The canonical text hashed by bedConfigKey (for diagnostics), with the materials named in
+/// `extra_materials` (and their pairs) as well: the trenched bed adds the sensor's.
+std::string bedConfigText(const SceneConfig& scene, const std::vector<std::string>& extra_materials = {});
 
 }  // namespace soilbin_twin::dem

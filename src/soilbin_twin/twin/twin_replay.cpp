@@ -91,7 +91,7 @@ TrenchedBed loadTrenchedBed(const dem::SceneConfig& scene, const std::string& ca
   std::ostringstream text;
   text.precision(17);
   const auto& s = base.sensor;
-  text << dem::bedConfigText(base) << "\nsensor " << s.material << " " << s.mass_kg << " " << s.center_xy_m.transpose() << " "
+  text << dem::bedConfigText(base, {s.material}) << "\nsensor " << s.material << " " << s.mass_kg << " " << s.center_xy_m.transpose() << " "
        << s.depth_m << " " << s.trench_length_m;
   for (const auto& e : s.spheres) text << " " << e.offset_m.transpose() << " " << e.radius_m;
   // a long bed settles only the trench's zone (dem::trenchAndPlace)

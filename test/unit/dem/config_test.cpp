@@ -54,6 +54,29 @@ TEST(DemConfig, PaperTablesRead) {
   EXPECT_DOUBLE_EQ(cl.materials.pair(0, 0).rolling_friction, 0.2);
 }
 
+// A bed is deposited without the sensor: its cache key holds the bed's own materials and
+// pairs, so an experiment on the sensor material reuses the bed; the soil's do change it.
+TEST(DemConfig, BedKeyHoldsOnlyTheMaterialsOfTheBed) {
+  const auto base = loadSceneConfig(std::string(SOILBIN_SOURCE_DIR) + "/config/dem/bench_scene.yaml");
+  auto other_sensor = base;
+  auto sensor = other_sensor.materials.material(other_sensor.materials.index("displacement_sensor"));
+  sensor.yield_strength_pa *= 3;
+  MaterialTable changed;
+  for (int a = 0; a < base.materials.size(); ++a)
+    changed.addMaterial(base.materials.material(a).name == "displacement_sensor" ? sensor : base.materials.material(a));
+  for (int a = 0; a < base.materials.size(); ++a)
+    for (int b = a; b < base.materials.size(); ++b)
+      if (base.materials.hasPair(a, b)) changed.setPair(a, b, base.materials.pair(a, b));
+  other_sensor.materials = changed;
+  EXPECT_EQ(bedConfigKey(base), bedConfigKey(other_sensor));
+  EXPECT_NE(bedConfigText(base, {"displacement_sensor"}), bedConfigText(other_sensor, {"displacement_sensor"}));
+  auto other_soil = base;
+  auto pp = base.materials.pair(0, 0);
+  pp.static_friction += 0.01;
+  other_soil.materials.setPair(0, 0, pp);
+  EXPECT_NE(bedConfigKey(base), bedConfigKey(other_soil));
+}
+
 TEST(DemConfig, BadValuesNameFileKeyValueAndRange) {
   const std::string mat =
       "dem:\n  materials:\n    soil: {density_kg_per_m3: 2.9e+3, youngs_modulus_pa: 2.1e+9, shear_modulus_pa: 7.5e+8,"
