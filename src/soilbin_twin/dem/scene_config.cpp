@@ -66,14 +66,19 @@ std::string dirOf(const std::string& path) {
   return p == std::string::npos ? "." : path.substr(0, p);
 }
 
+/// The material named by `key` of `entry`, refused unless the table has it.
+std::string knownMaterial(const ConfigNode& entry, const std::string& key, const MaterialTable& materials) {
+  const std::string name = entry.text(key);
+  if (!materials.hasMaterial(name)) throw entry.error(key, "names unknown material '" + name + "'");
+  return name;
+}
+
 void readMaterialsAndPairs(const ConfigNode& dem, SceneConfig& scene) {
   auto mats = dem.child("materials");
   for (const auto& name : mats.keys()) scene.materials.addMaterial(readMaterial(name, mats.child(name)));
   for (const auto& p : dem.children("pairs")) {
     PairParameters pp;
-    const std::string a = p.text("material_a"), b = p.text("material_b");
-    for (const auto& nm : {a, b})
-      if (!scene.materials.hasMaterial(nm)) throw p.error(nm == a ? "material_a" : "material_b", "names unknown material '" + nm + "'");
+    const std::string a = knownMaterial(p, "material_a", scene.materials), b = knownMaterial(p, "material_b", scene.materials);
     pp.restitution = p.number("restitution", Range{0.0, 1.0, true, false});
     pp.static_friction = p.number("static_friction", Range::nonNegative());
     pp.rolling_friction = p.number("rolling_friction", Range::nonNegative());
@@ -152,11 +157,8 @@ void readDemSection(const ConfigNode& dem, const std::string& base_dir, SceneCon
   if (dem.has("pair_max_overlap_fraction")) {
     for (const auto& p : dem.children("pair_max_overlap_fraction")) {
       SimulationConfig::PairOverlapLimit limit;
-      limit.material_a = p.text("material_a");
-      limit.material_b = p.text("material_b");
-      for (const auto& nm : {limit.material_a, limit.material_b})
-        if (!scene.materials.hasMaterial(nm))
-          throw p.error(nm == limit.material_a ? "material_a" : "material_b", "names unknown material '" + nm + "'");
+      limit.material_a = knownMaterial(p, "material_a", scene.materials);
+      limit.material_b = knownMaterial(p, "material_b", scene.materials);
       limit.max_overlap_fraction = p.number("max_overlap_fraction", Range{0.0, 2.0, true, true});
       s.pair_max_overlap_fraction.push_back(limit);
     }

@@ -249,6 +249,10 @@ struct Simulation::Impl {
   std::vector<LawConstants> law;       // the same as the law reads them (lawConstants())
   std::vector<double> pair_max_overlap;  // blow-up guard per material pair (cfg.pair_max_overlap_fraction)
   double kernel_max_overlap = 1.0;       // the smallest of them: what the pair kernels flag at
+  /// The blow-up test of one contact against its own pair's guard (a flag site's re-check).
+  bool beyondGuard(int material_pair, double delta, double r_min) const {
+    return delta > pair_max_overlap[material_pair] * r_min;
+  }
   bool simd_pairs = false;             // the contact options are the ones the pair kernel implements
 
   // ---- spheres (structure of arrays in storage order, permuted by spatial sorts) --------

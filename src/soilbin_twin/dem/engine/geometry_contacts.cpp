@@ -237,7 +237,7 @@ int64_t Simulation::Impl::geometryOf(int i, Flag& fl, std::vector<GeoRecord>& re
       wgeo = me.kin.angular_velocity;
       vgeo = me.kin.velocity + wgeo.cross(c.c - me.kin.position);
     }
-    if (g.delta > pair_max_overlap[mat[i] * material_count + gmat] * ri)
+    if (beyondGuard(mat[i] * material_count + gmat, g.delta, ri))
       fl.set(i, kOverlap, g.delta, c.type == 3 ? kPartnerPlane : kPartnerMesh, c.type == 3 ? c.tri : c.mesh);
     const Eigen::Vector3d ai = c.c - xi;
     g.r_star = ri;

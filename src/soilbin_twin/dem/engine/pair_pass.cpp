@@ -119,7 +119,7 @@ bool Simulation::Impl::pairPhase(int64_t& touching, int64_t& geo_count, double* 
         detail::SpherePair<detail::ScalarLanes> sp;
         detail::spherePair<detail::ScalarLanes>(detail::lanes(d), d2, ri, r[j], detail::lanes(vi), detail::lanes(wi),
                                                 detail::lanes(v[j]), detail::lanes(w[j]), maxov, sp);
-        if (sp.too_deep && sp.delta > pair_max_overlap[mati * material_count + mat[j]] * std::min(ri, r[j]))
+        if (sp.too_deep && beyondGuard(mati * material_count + mat[j], sp.delta, std::min(ri, r[j])))
           fl.set(i, kOverlap, sp.delta, kPartnerSphere, j);
         ContactGeometry g;
         g.delta = sp.delta;
@@ -315,7 +315,7 @@ void Simulation::Impl::pairBlockSimdT(int b, int e, int tid, Acc* A, Flag& fl, s
           h[0] = out[detail::kO0 * S + c]; h[1] = out[detail::kO1 * S + c];
           h[2] = out[detail::kO2 * S + c]; h[3] = out[detail::kO3 * S + c];
           const double delta = out[detail::kDelta * S + c], fs = out[detail::kFs * S + c];
-          if (out[detail::kOverlapFlag * S + c] != 0.0 && delta > pair_max_overlap[EPair[k]] * std::min(r[i], r[j]))
+          if (out[detail::kOverlapFlag * S + c] != 0.0 && beyondGuard(EPair[k], delta, std::min(r[i], r[j])))
             fl.set(i, kOverlap, delta, kPartnerSphere, j);
           const Eigen::Vector3d F(out[detail::kFx * S + c], out[detail::kFy * S + c], out[detail::kFz * S + c]);
           const Eigen::Vector3d tI(out[detail::kTix * S + c], out[detail::kTiy * S + c], out[detail::kTiz * S + c]);
