@@ -11,6 +11,7 @@
 # sphere-steps/s, active spheres) and the paper's DEM observations beside ours, against the
 # targets of issue 14; writes figures in the style of the paper's Figs 10, 14 and 16.
 #   [LENGTH_M=3.0] [WIDTH_M=0.7] [TOOLS="hp sweep"] [REGION=1] [AHEAD_M=0.3] [STEP_S=1.8e-5] [THREADS=2] [SENSOR=1] [SENSOR_YIELD_PA=]
+#   [SEED=1] (the bed's seed: another seed is another bed of the same statistics, for the scatter)
 #   bench/paper/run.sh [BUILD_DIR] [WORK_DIR]
 # Not yet here: the VP points, the other three models of the paper (clumps, 2000 kg/m^3).
 set -euo pipefail
@@ -18,12 +19,13 @@ cd "$(dirname "$0")/../.."
 REPO="$(pwd)"
 BUILD="$(cd "${1:-build}" && pwd)"
 LENGTH_M=${LENGTH_M:-3.0}; WIDTH_M=${WIDTH_M:-0.7}; TOOLS=${TOOLS:-"hp sweep"}
-REGION=${REGION:-1}; AHEAD_M=${AHEAD_M:-0.3}; STEP_S=${STEP_S:-1.8e-5}; THREADS=${THREADS:-2}; SENSOR=${SENSOR:-1}; SENSOR_YIELD_PA=${SENSOR_YIELD_PA:-}
-WORK="${2:-$BUILD/bench_paper/L${LENGTH_M}_W${WIDTH_M}_region${REGION}_step${STEP_S}_sensor${SENSOR}${SENSOR_YIELD_PA:+_Y$SENSOR_YIELD_PA}}"
+REGION=${REGION:-1}; AHEAD_M=${AHEAD_M:-0.3}; STEP_S=${STEP_S:-1.8e-5}; THREADS=${THREADS:-2}; SENSOR=${SENSOR:-1}; SENSOR_YIELD_PA=${SENSOR_YIELD_PA:-}; SEED=${SEED:-1}
+SEED_TAG=""; [ "$SEED" = 1 ] || SEED_TAG="_seed$SEED"
+WORK="${2:-$BUILD/bench_paper/L${LENGTH_M}_W${WIDTH_M}_region${REGION}_step${STEP_S}_sensor${SENSOR}${SENSOR_YIELD_PA:+_Y$SENSOR_YIELD_PA}$SEED_TAG}"
 BIN="$BUILD/devel/lib/soilbin_twin"
 [ -x "$BIN/soilbin" ] || { echo "bench/paper: $BIN/soilbin not built (make build)" >&2; exit 2; }
 mkdir -p "$WORK"; WORK="$(cd "$WORK" && pwd)"
-echo "bench/paper: bed ${LENGTH_M} x ${WIDTH_M} m, tools: $TOOLS, active region: $REGION (ahead ${AHEAD_M} m), replay step $STEP_S s (0: the scene's), $THREADS threads; work folder $WORK"
+echo "bench/paper: bed ${LENGTH_M} x ${WIDTH_M} m (seed $SEED), tools: $TOOLS, active region: $REGION (ahead ${AHEAD_M} m), replay step $STEP_S s (0: the scene's), $THREADS threads; work folder $WORK"
 echo "machine: $(nproc) cores; load $(cut -d' ' -f1-3 /proc/loadavg); $(date -u '+%Y-%m-%d %H:%M UTC')"
 
 # The measured pass: the paper's 3 m at 0.5 m/s, 0.25 m deep, through the chain (about 1 min).
@@ -40,7 +42,7 @@ EXTRA=()
 [ "$SENSOR" = 1 ] || EXTRA+=(--no-sensor)
 [ -z "$SENSOR_YIELD_PA" ] || EXTRA+=(--sensor-yield-pa "$SENSOR_YIELD_PA")
 /usr/bin/python3 bench/paper/make_configs.py "$WORK/config" --length-m "$LENGTH_M" --width-m "$WIDTH_M" \
-  --ahead-m "$AHEAD_M" --replay-time-step-s "$STEP_S" --threads "$THREADS" --bed-cache "$WORK/beds" "${EXTRA[@]}"
+  --ahead-m "$AHEAD_M" --replay-time-step-s "$STEP_S" --threads "$THREADS" --seed "$SEED" --bed-cache "$WORK/beds" "${EXTRA[@]}"
 # A pass that fails (a DEM blow-up) does not stop the others: soilbin twin keeps its rows up to
 # the blow-up in TOOL.run.part.blowup.yaml, the table shows them, and the bench exits 1.
 failed=0
