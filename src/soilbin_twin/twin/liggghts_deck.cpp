@@ -502,7 +502,10 @@ class DeckBuilder {
     const auto& g = sc_.simulation.gravity_m_per_s2;
     const double margin = 1.1 * b.radius_max_m;
     const auto& soil = sc_.materials.material(types_[0]);
-    uint64_t seed = nextPrime(10007 + b.seed % 100000000ull);
+    // LIGGGHTS takes primes above 10 000 (ints) as seeds. Our seed s starts the chain at the first
+    // prime from 10 007 + 1000 s: every prime gap below 2^31 is under 300, so seeds that differ
+    // (modulo 2e6) start distinct chains; consecutive seeds used to share one prime, and one bed.
+    uint64_t seed = nextPrime(10007 + (b.seed % 2000000ull) * 1000ull);
     o_ << "\n# ---- bed: " << deck_.particle_count << " spheres of " << soil.name << ", deposited and settled\n"
        << "timestep      " << num(deck_.deposition_time_step_s) << "   # deposition: " << num(b.deposition_time_step_factor)
        << " x the tool-phase step\n";
@@ -591,7 +594,14 @@ class DeckBuilder {
     const auto& b = sc_.bed;
     const double dt = deck_.time_step_s;
     const Eigen::Vector3d& s = job_.tool_start_m;
+    // fix ave/time writes on absolute steps that are multiples of its period, and skips a window
+    // whose first sample lies before the run's first step: a tool phase that starts off that grid
+    // (the settling loop ends where it ends) would lose its first row. A short further settling,
+    // without the tool, moves the start onto the grid, so the force file has forceRows() rows.
+    const int64_t grid = deck_.force_every_steps;
     o_ << "\n# ---- tool phase: " << deck_.tool_steps << " steps of " << num(dt) << " s\n"
+       << "# settle on to the force rows' step grid (a multiple of " << grid << " steps)\n"
+       << "variable grid_pad equal " << grid << "*ceil(step/" << grid << ")-step\nrun ${grid_pad}\n"
        << "timestep      " << num(dt) << "\n"
        << "variable tool_z equal ${surface_m}+(" << num(s.z()) << ")\n"
        << "variable hole_z0 equal ${tool_z}+(" << num(tools_.lo.z() - b.radius_max_m) << ")\n";

@@ -4,7 +4,8 @@
 // docs/LIGGGHTS.md gives, settings with no counterpart are refused naming file, key and value,
 // and (when liggghts and mpirun are installed) the deck runs at 2 ranks and its force reads back.
 // The catalog effects: the counterpart each states, the keywords and values of the mapped ones,
-// the refusals of the others, and LIGGGHTS runs of the capillary bridge (two spheres; the tine).
+// the refusals of the others, and LIGGGHTS runs of the capillary bridge (two spheres; a bed
+// deposited looser). Distinct bed seeds give distinct LIGGGHTS beds.
 // The cluster half (README.md "On a cluster"): the SLURM script key by key, the time limit's
 // form, and a job folder brought back (--collect) as the run record of the direct run, refused
 // for other inputs and named when an output is missing.
@@ -12,11 +13,13 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include "soilbin_twin/dem/bed_builder.h"
@@ -554,36 +557,56 @@ TEST(LiggghtsRun, TinyDeckRunsAtTwoRanksAndItsForceReadsBack) {
   removeDir(dir);
 }
 
-/// Mean force against +x (Fx < 0: draught) over the second half of the tool phase of `job`, run at 1 rank [N].
-double secondHalfFx(const LiggghtsJob& job, const std::string& name) {
+/// The bed surface LIGGGHTS measured for `job` at 1 rank (the deck's "soilbin surface_m" line) [m].
+double depositedSurface(const LiggghtsJob& job, const std::string& name) {
   const LiggghtsDeck deck = makeLiggghtsDeck(job);
   const fs::path dir = freshDir(name);
   writeLiggghtsDeck(deck, dir.string());
   const LiggghtsRunResult run = runLiggghts(dir.string(), 1);
   const auto rows = readLiggghtsForce((dir / LiggghtsDeck::kForceFile).string());
-  // one row fewer where the settling ends off the rows' step grid (fix ave/time counts absolute steps)
-  EXPECT_GE(static_cast<int64_t>(rows.size()), deck.forceRows() - 1) << name;
-  double fx = 0.0;
-  for (size_t i = rows.size() / 2; i < rows.size(); ++i) fx += rows[i].force_n.x() / (rows.size() - rows.size() / 2);
-  std::printf("LIGGGHTS %s at 1 rank: %.1f s wall, second-half Fx %.3f N\n", name.c_str(), run.wall_s, fx);
+  // the settling ends wherever the bed comes to rest; the deck settles on to the rows' step grid
+  EXPECT_EQ(static_cast<int64_t>(rows.size()), deck.forceRows()) << name;
+  const std::string screen = readFile(dir / LiggghtsDeck::kScreenFile);
+  const size_t at = screen.rfind("soilbin surface_m ");
+  EXPECT_NE(at, std::string::npos) << name << ": no surface line in " << LiggghtsDeck::kScreenFile;
+  const double surface_m = at == std::string::npos ? std::nan("") : std::stod(screen.substr(at + 18));
+  std::printf("LIGGGHTS %s at 1 rank: %.1f s wall, surface %.2f mm\n", name.c_str(), run.wall_s, 1e3 * surface_m);
   removeDir(dir);
-  return fx;
+  return surface_m;
 }
 
-TEST(LiggghtsRun, CapillaryCohesionRaisesTheTineDraughtAtOneRank) {
+TEST(LiggghtsRun, CapillaryCohesionLoosensTheDepositedBedOnEverySeed) {
   if (!haveLiggghts()) {
     GTEST_SKIP() << "liggghts or mpirun not on PATH (Debian packages liggghts, openmpi-bin: scripts/install_deps.sh)";
   }
-  // the bridges (2 pi R* gamma = 0.11 N between two spheres, 2.5 times a sphere's weight) bind the
-  // bed: the tine pulls more soil, against more resistance, than without them. The tine goes 30 mm
-  // (its first 7 mm cross the cleared hole): the second half is all in the soil front. Measured on
-  // this bed and on seed 7: 1.9-2.2 times the draught without the effect.
-  LiggghtsJob base = tinyJobWithoutParticleCohesion();
-  base.tool_time_s = 0.06;
-  const double dry = secondHalfFx(base, "capillary_off");
-  const double moist = secondHalfFx(withEffects(base, {{"capillary_cohesion", {{"surface_tension_n_per_m", 5.0}}}}), "capillary_on");
-  EXPECT_LT(dry, 0.0);
-  EXPECT_LT(moist, 1.5 * dry) << "draught with capillary cohesion " << -moist << " N, without " << -dry << " N";
+  // Bridges of 2 pi R* gamma (0.44 N between two spheres at 20 N/m, ten times a sphere's weight)
+  // hold the spheres where they land: the same 200 spheres settle to a looser, higher bed.
+  // Measured on beds 1001-1005: +1.8 to +3.4 mm (the surfaces without the effect spread over
+  // 2.8 mm). The tine's draught is no check on this bed: over those five beds it scatters from
+  // 18 to 165 N without the effect, and the effect moves its mean either way.
+  for (unsigned seed : {1001u, 1002u, 1003u}) {
+    LiggghtsJob dry = tinyJobWithoutParticleCohesion();
+    dry.scene.bed.seed = seed;
+    const std::string tag = std::to_string(seed);
+    const double loose = depositedSurface(withEffects(dry, {{"capillary_cohesion", {{"surface_tension_n_per_m", 20.0}}}}), "moist_" + tag);
+    const double dense = depositedSurface(dry, "dry_" + tag);
+    EXPECT_GT(loose, dense + 1.0e-3) << "bed " << seed << ": surface with capillary bridges " << loose << " m, without " << dense << " m";
+  }
+}
+
+TEST(LiggghtsDeck, ConsecutiveBedSeedsGiveDistinctLiggghtsBeds) {
+  // LIGGGHTS seeds are primes; the diagnosis' replicate beds are consecutive seeds (1002, 1003, ...)
+  std::set<std::string> insertion_seeds;
+  for (unsigned seed = 1001; seed <= 1010; ++seed) {
+    LiggghtsJob job = tinyJob();
+    job.scene.bed.seed = seed;
+    const std::string in = makeLiggghtsDeck(job).files.at("in.scene");
+    const std::string key = "fix ins all insert/pack seed ";
+    const size_t at = in.find(key);
+    ASSERT_NE(at, std::string::npos);
+    insertion_seeds.insert(in.substr(at + key.size(), in.find(' ', at + key.size()) - at - key.size()));
+  }
+  EXPECT_EQ(insertion_seeds.size(), 10u) << "two bed seeds share a LIGGGHTS bed";
 }
 
 /// Fx of the first of two equal spheres (radius 7 mm, overlap 10 um, at rest) under the deck's
