@@ -28,8 +28,9 @@ def average_deviation(version):
 
 def main(work):
     rows, probs = [], []
-    hits = tried = fp = controls = 0
+    hits = tried = fp = controls = declared = 0
     reductions = []
+    probs_detectable = []  # the controls, and the effect cases whose effect the diagnosis could see
     for line in open(CASES):
         if not line.strip() or line.startswith("#"):
             continue
@@ -39,6 +40,8 @@ def main(work):
             rows.append((name, kind, truth, "not run", "", "", "", ""))
             continue
         sel = load(os.path.join(case, "run", "selection.yaml"))
+        ranking = load(os.path.join(case, "run", "comparison", "v0.yaml"))["attribution"]["ranking"]
+        not_detectable = {c["effect"] for c in ranking if not c.get("detectable", True)}
         ledger = load(os.path.join(case, "run", "ledger.yaml"))["versions"]
         truth_effects = [] if kind in ("control", "base") else [t.split(":")[0] for t in truth.split(";")]
         models = [m for m in sel["models"] if not m.get("failed")]
@@ -54,16 +57,24 @@ def main(work):
             hit = best["model"] == truth_effects[0] and chosen == truth_effects[0]
             hits += hit
             verdict = "hit" if hit else ("ambiguous" if sel.get("ambiguous") else "miss")
+            if not hit and truth_effects[0] in not_detectable:
+                verdict += ", declared not detectable"
+                declared += 1
             probs.append((float(best["probability"]), best["model"] == truth_effects[0]))
+            if truth_effects[0] not in not_detectable:
+                probs_detectable.append(probs[-1])
         elif kind == "control":
             controls += 1
             fp += bool(chosen)
             verdict = "false positive" if chosen else "clean"
             probs.append((float(best["probability"]), best["model"] == "baseline"))
+            probs_detectable.append(probs[-1])
         elif kind == "pair":
             top = [m["model"] for m in models[:3]]
             named = all(t in top for t in truth_effects)
             verdict = "both named in the top 3" if named else "not both named"
+            verdict += " (" + ", ".join(f"{t}: " + ("added" if t == chosen else "not detectable" if t in not_detectable
+                                                    else "not added") for t in truth_effects) + ")"
         else:  # base
             high = bool(chosen) and float(best["probability"]) >= 0.9
             verdict = f"attributed to {chosen} with high confidence" if high else "not attributed with high confidence"
@@ -75,15 +86,18 @@ def main(work):
     for r in rows:
         print("  ".join(c.ljust(w) for c, w in zip(r, widths)))
     print()
-    print(f"right effect first and added: {hits} of {tried} single-effect cases")
+    print(f"right effect first and added: {hits} of {tried} single-effect cases; of the {tried - hits} misses, {declared} "
+          "declared their effect not detectable here")
     print(f"false positives: {fp} of {controls} controls")
     if reductions:
         print("average deviation change where an effect was added: " + ", ".join(f"{x:+.0f} %" for x in reductions))
-    if probs:
-        brier = sum((p - float(ok)) ** 2 for p, ok in probs) / len(probs)
-        mean_p = sum(p for p, _ in probs) / len(probs)
-        rate = sum(ok for _, ok in probs) / len(probs)
-        print(f"printed probability of the best model: mean {mean_p:.3f}, hit rate {rate:.3f} over {len(probs)} "
+    for what, ps in (("", probs), (" (cases whose truth it could detect)", probs_detectable)):
+        if not ps:
+            continue
+        brier = sum((p - float(ok)) ** 2 for p, ok in ps) / len(ps)
+        mean_p = sum(p for p, _ in ps) / len(ps)
+        rate = sum(ok for _, ok in ps) / len(ps)
+        print(f"printed probability of the best model{what}: mean {mean_p:.3f}, hit rate {rate:.3f} over {len(ps)} "
               f"cases (Brier score {brier:.3f})")
     return 0
 

@@ -9,6 +9,9 @@ diagnosis:
   pass_set_file: ../twin/pass_set_small.yaml
   baseline_seed: 101
   replicate_seeds: [102, 103, 104, 105, 106]
+  # beds each fingerprint is measured on (the baseline's and the first replicates'), 1 .. 1 + replicates;
+  # the scatter of a fingerprint's runs falls as 1/beds (README "Diagnosis", item 3)
+  fingerprint_beds: 1
   catalog:
     - {effect: depth_compaction, parameter: cohesion_gradient_j_per_m4, step: 5.0e+6, lower: 0.0, upper: 4.0e+7,
        fixed: {reference_height_m: 0.11}}           # the small bed's surface in the DEM box

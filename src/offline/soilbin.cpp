@@ -337,7 +337,9 @@ int printPlan(const soilbin_twin::compare::DiagnosisSetup& setup, const soilbin_
   for (const auto& c : plan.candidates) {
     std::string detect = "unknown";
     for (const auto& r : ranking)
-      if (r.effect == c.effect && r.parameter == c.parameter) detect = soilbin_twin::core::formatNumber(r.detectable_amplitude);
+      if (r.effect == c.effect && r.parameter == c.parameter)
+        detect = r.detectable ? soilbin_twin::core::formatNumber(r.detectable_amplitude)
+                              : "not here (z " + soilbin_twin::core::formatNumber(std::round(10.0 * r.resolution_z) / 10.0) + ")";
     std::printf("%-24s %-28s %12.4g %12.4g %12.4g %20s\n", c.effect.c_str(), c.parameter.c_str(), c.step, c.lower,
                 c.upper, detect.c_str());
   }
@@ -347,7 +349,8 @@ int printPlan(const soilbin_twin::compare::DiagnosisSetup& setup, const soilbin_
                 out_dir.c_str(), reused, why.c_str());
   else
     std::printf("\ndetectable amplitudes from the noise floor and fingerprints of %s (%d evaluations reused, %d "
-                "missing): a hidden effect of that size reaches the significance threshold half the time\n",
+                "missing): a hidden effect of that size reaches the significance threshold half the time; \"not here\": "
+                "the fingerprint does not stand out of the scatter of its own runs (z below significance_sigma)\n",
                 out_dir.c_str(), reused, missing);
   return 0;
 }
@@ -417,11 +420,17 @@ int diagnoseCommand(const std::string& config_path, const std::string& horizonta
   }
   for (const auto& f : r.diagnosis.failures) std::printf("failed run (left out): %s\n", f.c_str());
   std::printf("\nscreening (score test of each fingerprint, one linearised step):\n");
-  for (const auto& c : r.diagnosis.attribution.ranking)
-    std::printf("  %-24s score %8.1f  explains %5.1f %% alone, %5.1f %% jointly  detectable from %s = %.3g%s%s\n",
-                c.effect.c_str(), c.score, 100.0 * c.fraction_alone, 100.0 * c.fraction_joint, c.parameter.c_str(),
-                c.detectable_amplitude, c.significant ? "  significant" : "",
+  for (const auto& c : r.diagnosis.attribution.ranking) {
+    char detect[160];
+    if (c.detectable)
+      std::snprintf(detect, sizeof(detect), "detectable from %s = %.3g", c.parameter.c_str(), c.detectable_amplitude);
+    else
+      std::snprintf(detect, sizeof(detect), "NOT detectable here (fingerprint %.1f sigma out of its runs' scatter)",
+                    c.resolution_z);
+    std::printf("  %-24s score %8.1f  explains %5.1f %% alone, %5.1f %% jointly  %s%s%s\n", c.effect.c_str(), c.score,
+                100.0 * c.fraction_alone, 100.0 * c.fraction_joint, detect, c.significant ? "  significant" : "",
                 c.ambiguous_with.empty() ? "" : "  (fingerprints alike)");
+  }
   std::printf("\nselection by calibrated fit (%d components, %.2f per parameter):\n", r.selection.dof,
               r.selection.penalty);
   for (const auto& m : r.selection.models) {

@@ -46,6 +46,19 @@ NoiseFloor NoiseFloor::fromReplicates(const std::vector<ResidualVector>& reps, c
   f.covariance = (1.0 + config.measurement_variance_ratio) * S +
                  config.min_sigma * config.min_sigma * Eigen::MatrixXd::Identity(N, N);
   f.sigma = f.covariance.diagonal().cwiseSqrt();
+  f.twin_bed_share = 1.0 / (1.0 + config.measurement_variance_ratio);
+  f.floor_variance = config.min_sigma * config.min_sigma;
+  return f;
+}
+
+NoiseFloor NoiseFloor::forTwinMean(int beds) const {
+  if (beds < 1) throw std::invalid_argument("noise floor: a twin mean over " + std::to_string(beds) + " beds");
+  NoiseFloor f = *this;
+  if (beds == 1 || twin_bed_share == 0.0) return f;
+  const auto N = covariance.rows();
+  const double less = twin_bed_share * (1.0 - 1.0 / static_cast<double>(beds));
+  f.covariance = covariance - less * (covariance - floor_variance * Eigen::MatrixXd::Identity(N, N));
+  f.sigma = f.covariance.diagonal().cwiseSqrt();
   return f;
 }
 
@@ -72,6 +85,26 @@ Fingerprint Fingerprint::fromRuns(const std::string& effect, const std::string& 
     if (f.valid[i]) f.s[ii] = (on.value[ii] - off.value[ii]) / step;
   }
   return f;
+}
+
+Fingerprint Fingerprint::mean(const std::vector<Fingerprint>& per_bed) {
+  if (per_bed.empty()) throw std::invalid_argument("fingerprint mean: no fingerprint given");
+  Fingerprint m = per_bed.front();
+  for (std::size_t k = 1; k < per_bed.size(); ++k) {
+    const Fingerprint& f = per_bed[k];
+    if (f.effect != m.effect || f.parameter != m.parameter || f.step != m.step || f.s.size() != m.s.size())
+      throw std::invalid_argument("fingerprint mean: " + f.effect + "." + f.parameter + " differs from " + m.effect +
+                                  "." + m.parameter + " in effect, step or layout");
+    m.beds += f.beds;
+    for (std::size_t i = 0; i < m.valid.size(); ++i) m.valid[i] = m.valid[i] && f.valid[i];
+  }
+  // the beds-weighted mean (each input may already average several beds)
+  m.s.setZero();
+  for (const auto& f : per_bed) m.s += f.s * static_cast<double>(f.beds);
+  m.s /= static_cast<double>(m.beds);
+  for (std::size_t i = 0; i < m.valid.size(); ++i)
+    if (!m.valid[i]) m.s[static_cast<Eigen::Index>(i)] = 0.0;
+  return m;
 }
 
 const char* verdictName(Verdict v) {
@@ -213,11 +246,20 @@ AttributionResult attributeResidual(const ResidualVector& baseline, const std::v
   // Joint NNLS over the detectable candidates.
   std::vector<bool> detectable(static_cast<std::size_t>(K));
   Eigen::MatrixXd Sd = St;
+  // What the scatter of a fingerprint's own runs adds to ‖s̃_k·step‖² per component, in
+  // expectation: its on and off runs are two draws of one twin bed's noise (S = share·Σ), a
+  // mean over beds divides that by their number.
+  auto runScatter = [&](const Fingerprint& f) { return 2.0 * noise.twin_bed_share / static_cast<double>(f.beds); };
+  std::vector<double> resolution_z(static_cast<std::size_t>(K), std::numeric_limits<double>::infinity());
   for (Eigen::Index k = 0; k < K; ++k) {
     // Detectable: the change the probed step makes (s̃·step, not s̃ per parameter unit, which
-    // depends on the unit) stands out of the noise.
-    const double step = fps[static_cast<std::size_t>(k)].step;
-    detectable[static_cast<std::size_t>(k)] = St.col(k).squaredNorm() * step * step >= std::max(cfg.min_fingerprint_chi2, 1e-300);
+    // depends on the unit) stands out of the noise, and out of the scatter of its own runs.
+    const auto& f = fps[static_cast<std::size_t>(k)];
+    const double change = St.col(k).squaredNorm() * f.step * f.step;
+    const double scatter = runScatter(f);
+    if (scatter > 0.0) resolution_z[static_cast<std::size_t>(k)] = chi2ZScore(change / scatter, static_cast<int>(m));
+    detectable[static_cast<std::size_t>(k)] =
+        change >= std::max(cfg.min_fingerprint_chi2, 1e-300) && resolution_z[static_cast<std::size_t>(k)] > thr;
     if (!detectable[static_cast<std::size_t>(k)]) Sd.col(k).setZero();
   }
   const Eigen::VectorXd a = K > 0 ? nnls(Sd, rt) : Eigen::VectorXd();
@@ -238,7 +280,9 @@ AttributionResult attributeResidual(const ResidualVector& baseline, const std::v
     c.parameter = f.parameter;
     const double ss = St.col(k).squaredNorm(), sr = St.col(k).dot(rt);
     c.detectable = detectable[static_cast<std::size_t>(k)];
-    c.detectable_amplitude = ss > 0.0 ? t / std::sqrt(ss) : std::numeric_limits<double>::infinity();
+    c.resolution_z = resolution_z[static_cast<std::size_t>(k)];
+    const double ss_signal = ss - static_cast<double>(m) * runScatter(f) / (f.step * f.step);
+    c.detectable_amplitude = c.detectable && ss_signal > 0.0 ? t / std::sqrt(ss_signal) : std::numeric_limits<double>::infinity();
     if (ss > 0.0) {
       c.score = sr * sr / ss;
       c.fraction_alone = res.residual_chi2 > 0.0 ? c.score / res.residual_chi2 : 0.0;
@@ -309,8 +353,20 @@ AttributionResult attributeResidual(const ResidualVector& baseline, const std::v
       os << ", mostly in " << res.unexplained.front().group << " (" << 100.0 * res.unexplained.front().share
          << " %, worst " << res.unexplained.front().worst_component << ")";
   }
+  for (const auto& c : res.ranking)
+    if (!c.detectable) res.not_detectable.push_back(c.effect);
+  if (!res.not_detectable.empty()) os << ". " << notDetectableText(res);
   res.summary = os.str();
   return res;
+}
+
+std::string notDetectableText(const AttributionResult& result) {
+  if (result.not_detectable.empty()) return "";
+  std::ostringstream os;
+  os << "Not detectable here, so not tested (a fingerprint within the scatter of its own runs or below "
+        "min_fingerprint_chi2; more fingerprint_beds, a larger bed or a larger step may resolve it):";
+  for (const auto& e : result.not_detectable) os << " " << e;
+  return os.str();
 }
 
 std::vector<Metric> attributionMetrics(const AttributionResult& result) {

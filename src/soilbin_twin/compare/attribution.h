@@ -19,6 +19,17 @@ struct NoiseFloor {
   Eigen::MatrixXd covariance;  ///< Σ of r, dimensionless², symmetric positive definite
   Eigen::VectorXd sigma;       ///< sqrt(diag Σ), > 0 everywhere
   int replicates = 0;
+  /// The share of Σ that one twin bed's scatter makes, S = twin_bed_share·Σ (without the
+  /// floor): 1/(1 + measurement_variance_ratio) from replicates. A fingerprint's two runs
+  /// are two beds' worth of it where the contact network is chaotic. 0: the twin has no bed
+  /// scatter (synthetic studies with exact fingerprints).
+  double twin_bed_share = 0.0;
+  double floor_variance = 0.0;  ///< min_sigma², the floor on every component of Σ
+
+  /// The noise of the residual against the mean of `beds` twin beds (the measurement is still
+  /// one bed): Σ − share·(1 − 1/beds)·(Σ − floor·I), i.e. (ratio + 1/beds)·S + floor·I.
+  /// Unchanged when twin_bed_share is 0 or beds is 1.
+  NoiseFloor forTwinMean(int beds) const;
 
   /// From replicate baseline runs on other bed seeds, all compared with the same
   /// measurement (same layout): sample covariance S (n − 1) over the components valid in
@@ -41,11 +52,16 @@ struct Fingerprint {
   double step = 0.0;        ///< φ used for the finite difference [parameter unit]
   Eigen::VectorXd s;        ///< per unit φ
   std::vector<bool> valid;
+  int beds = 1;             ///< paired (on, off) runs averaged, each on its own bed
 
   /// s = (on − off)/step; components valid where both are. Throws on layout mismatch or a
   /// zero step.
   static Fingerprint fromRuns(const std::string& effect, const std::string& parameter, double step,
                               const ResidualVector& off, const ResidualVector& on);
+  /// The mean of fingerprints of one effect and step on several beds (beds add up; valid
+  /// where every one is). Throws when `per_bed` is empty or they differ in effect, step or
+  /// layout.
+  static Fingerprint mean(const std::vector<Fingerprint>& per_bed);
 };
 
 /// One ranked candidate.
@@ -65,10 +81,19 @@ struct CandidateScore {
   bool helps = false;
   bool significant = false;  ///< S_k > threshold and helps
   double threshold = 0.0;    ///< score threshold used: t² (see attributeResidual)
-  bool detectable = true;    ///< ‖s̃_k‖² ≥ min_fingerprint_chi2 (else not testable here)
-  /// Smallest parameter value this diagnosis detects: t/‖s̃_k‖, where the score of an effect
-  /// of that amplitude reaches the threshold t² (half the time, with this noise floor)
-  /// [parameter unit]; infinite for a zero fingerprint.
+  /// The fingerprint is resolved (resolution_z > significance_sigma) and the change of its
+  /// step, ‖s̃_k·step‖², is at least min_fingerprint_chi2; else the effect is not testable here.
+  bool detectable = true;
+  /// How far the fingerprint stands out of the scatter its own runs carry: where the contact
+  /// network is chaotic, the on and off runs of a fingerprint are two draws of the bed noise,
+  /// so under "no effect" ‖s̃_k·step‖² ≈ (2·twin_bed_share/beds)·χ²_m over m components.
+  /// The Wilson–Hilferty z of ‖s̃_k·step‖² against that; +inf when the twin has no bed
+  /// scatter (NoiseFloor::twin_bed_share = 0).
+  double resolution_z = 0.0;
+  /// Smallest parameter value this diagnosis detects: t/√(‖s̃_k‖² − m·2·twin_bed_share/
+  /// (beds·step²)), where the score of an effect of that amplitude reaches the threshold t²
+  /// (half the time, with this noise floor), from the fingerprint's norm less what its runs'
+  /// scatter adds to it in expectation [parameter unit]; infinite when not detectable.
   double detectable_amplitude = 0.0;
   std::vector<std::string> ambiguous_with;  ///< candidates with |cos| > degenerate_cosine
 };
@@ -101,6 +126,9 @@ struct AttributionResult {
   Eigen::VectorXd remainder;            ///< r − S a in residual units (0 where invalid)
   std::vector<UnexplainedShape> unexplained;  ///< per group, largest share first
   std::vector<std::pair<std::string, std::string>> ambiguous_pairs;
+  /// Candidates that are not detectable here (CandidateScore::detectable false), in ranking
+  /// order: a missing one of them would not be seen, whatever the verdict.
+  std::vector<std::string> not_detectable;
   std::string summary;                  ///< one readable paragraph
 };
 
@@ -129,6 +157,9 @@ AttributionResult attributeResidual(const ResidualVector& baseline_residual,
                                     const std::vector<Fingerprint>& fingerprints,
                                     const NoiseFloor& noise, const AttributionConfig& config,
                                     const Eigen::MatrixXd& base_jacobian = Eigen::MatrixXd());
+
+/// "Not detectable here, so not tested (...): a b" for result.not_detectable; "" when none.
+std::string notDetectableText(const AttributionResult& result);
 
 /// The ranking and the remainder as flat metrics for MetricArray / the report:
 /// `attribution/<effect>` (measured = score S_k, simulated = NNLS amplitude, error =

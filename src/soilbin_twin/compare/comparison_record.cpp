@@ -65,7 +65,8 @@ std::string ComparisonRecord::toYaml() const {
         << YAML::Value << c.fraction_alone << YAML::Key << "fraction_joint" << YAML::Value << c.fraction_joint
         << YAML::Key << "amplitude" << YAML::Value << c.amplitude << YAML::Key << "significant" << YAML::Value
         << c.significant << YAML::Key << "detectable" << YAML::Value << c.detectable << YAML::Key
-        << "detectable_amplitude" << YAML::Value << c.detectable_amplitude << YAML::Key << "ambiguous_with" << YAML::Value << YAML::Flow << c.ambiguous_with << YAML::EndMap;
+        << "detectable_amplitude" << YAML::Value << c.detectable_amplitude << YAML::Key << "resolution_z" << YAML::Value
+        << c.resolution_z << YAML::Key << "ambiguous_with" << YAML::Value << YAML::Flow << c.ambiguous_with << YAML::EndMap;
     }
     e << YAML::EndSeq << YAML::Key << "unexplained" << YAML::Value << YAML::BeginSeq;
     for (const auto& u : a.unexplained)

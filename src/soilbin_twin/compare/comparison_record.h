@@ -26,7 +26,7 @@ namespace soilbin_twin::compare {
 ///   remainder_chi2: 30.1
 ///   dof: 31
 ///   ranking: [{effect, parameter, score, confidence, fraction_alone, fraction_joint,
-///              amplitude, significant, detectable, ambiguous_with: [...]}, ...]
+///              amplitude, significant, detectable, detectable_amplitude, resolution_z, ambiguous_with: [...]}, ...]
 ///   unexplained: [{group, chi2, share, worst_component, worst_sigma}, ...]
 ///   remainder: [...]                 # residual units, layout order
 /// ```

@@ -18,11 +18,41 @@ void DiagnosisPlan::validate(int min_replicates) const {
                                 std::to_string(min_replicates) + " needed");
   if (std::find(replicate_seeds.begin(), replicate_seeds.end(), baseline_seed) != replicate_seeds.end())
     throw std::invalid_argument("diagnosis: a replicate seed equals the baseline seed");
+  for (const auto& [key, beds] : {std::pair<const char*, int>{"fingerprint_beds", fingerprint_beds}, {"calibration_beds", calibration_beds}})
+    if (beds < 1 || beds > 1 + static_cast<int>(replicate_seeds.size()))
+      throw std::invalid_argument(std::string("diagnosis: ") + key + " = " + std::to_string(beds) + " must lie in 1 .. " +
+                                  std::to_string(1 + replicate_seeds.size()) + " (the baseline's bed and the replicates')");
   for (const auto& c : candidates) {
     if (!(c.step != 0.0) || !(c.lower < c.upper) || c.step < c.lower || c.step > c.upper)
       throw std::invalid_argument("diagnosis: candidate " + c.effect + "." + c.parameter +
                                   " needs a non-zero step inside lower < upper");
   }
+}
+
+std::vector<unsigned> DiagnosisPlan::beds(int n) const {
+  std::vector<unsigned> out{baseline_seed};
+  for (std::size_t k = 0; k < replicate_seeds.size() && static_cast<int>(out.size()) < n; ++k) out.push_back(replicate_seeds[k]);
+  return out;
+}
+
+ResidualVector meanResidual(const PassSignals& measured, const TwinRunner& twin, const std::vector<EnabledEffect>& effects,
+                            const std::vector<unsigned>& seeds, const CompareConfig& config) {
+  if (seeds.empty()) throw std::invalid_argument("meanResidual: no bed seed");
+  ResidualVector mean;
+  for (unsigned seed : seeds) {
+    const ResidualVector r = resolveResiduals(measured, twin(effects, seed), config).residual;
+    if (mean.names.empty()) {
+      mean = r;
+      continue;
+    }
+    if (r.names != mean.names) throw std::invalid_argument("meanResidual: bed " + std::to_string(seed) + " has another residual layout");
+    mean.value += r.value;
+    for (std::size_t i = 0; i < r.valid.size(); ++i) mean.valid[i] = mean.valid[i] && r.valid[i];
+  }
+  mean.value /= static_cast<double>(seeds.size());
+  for (std::size_t i = 0; i < mean.valid.size(); ++i)
+    if (!mean.valid[i]) mean.value[static_cast<Eigen::Index>(i)] = 0.0;
+  return mean;
 }
 
 namespace {
@@ -71,12 +101,15 @@ DiagnosisResult diagnose(const PassSignals& measured, const TwinRunner& twin, co
     if (progress) progress(s);
   };
   DiagnosisResult out;
-  const std::size_t total = 1 + plan.replicate_seeds.size() + plan.candidates.size();
+  const std::size_t total = 1 + plan.replicate_seeds.size() + plan.candidates.size() * static_cast<std::size_t>(plan.fingerprint_beds);
   auto tag = [&]() { return "[" + std::to_string(out.twin_runs + 1) + "/" + std::to_string(total) + "] "; };
   say(tag() + "baseline twin, seed " + std::to_string(plan.baseline_seed));
   out.baseline = resolveResiduals(measured, twin(plan.enabled, plan.baseline_seed), config).residual;
   ++out.twin_runs;
   std::vector<ResidualVector> reps;
+  // the beds a fingerprint is measured on, with their runs without the effect
+  std::vector<std::pair<unsigned, const ResidualVector*>> beds{{plan.baseline_seed, &out.baseline}};
+  std::vector<unsigned> rep_seeds;
   auto failed = [&](const std::string& what, const std::exception& e) {
     out.failures.push_back(what + ": " + e.what());
     say("  " + what + " FAILED, left out: " + e.what());
@@ -86,6 +119,7 @@ DiagnosisResult diagnose(const PassSignals& measured, const TwinRunner& twin, co
     ++out.twin_runs;
     try {
       reps.push_back(resolveResiduals(measured, twin(plan.enabled, s), config).residual);
+      rep_seeds.push_back(s);
     } catch (const std::exception& e) {
       failed("replicate seed " + std::to_string(s), e);
     }
@@ -94,15 +128,22 @@ DiagnosisResult diagnose(const PassSignals& measured, const TwinRunner& twin, co
     throw std::runtime_error("diagnosis: only " + std::to_string(reps.size()) + " replicate beds ran, " +
                              std::to_string(config.noise.min_replicates) + " needed for a noise floor");
   out.noise = NoiseFloor::fromReplicates(reps, config.noise);
+  for (std::size_t k = 0; k < rep_seeds.size() && static_cast<int>(beds.size()) < plan.fingerprint_beds; ++k)
+    beds.emplace_back(rep_seeds[k], &reps[k]);
   for (const auto& c : plan.candidates) {
-    say(tag() + "fingerprint " + c.effect + " " + c.parameter + " = " + core::formatNumber(c.step));
-    ++out.twin_runs;
-    try {
-      const auto on = resolveResiduals(measured, twin(withEffect(plan.enabled, c, c.step), plan.baseline_seed), config);
-      out.fingerprints.push_back(Fingerprint::fromRuns(c.effect, c.parameter, c.step, out.baseline, on.residual));
-    } catch (const std::exception& e) {
-      failed("fingerprint " + c.effect, e);
+    std::vector<Fingerprint> per_bed;
+    for (const auto& [seed, off] : beds) {
+      say(tag() + "fingerprint " + c.effect + " " + c.parameter + " = " + core::formatNumber(c.step) +
+          (beds.size() > 1 ? ", bed seed " + std::to_string(seed) : ""));
+      ++out.twin_runs;
+      try {
+        const auto on = resolveResiduals(measured, twin(withEffect(plan.enabled, c, c.step), seed), config);
+        per_bed.push_back(Fingerprint::fromRuns(c.effect, c.parameter, c.step, *off, on.residual));
+      } catch (const std::exception& e) {
+        failed("fingerprint " + c.effect + " on bed seed " + std::to_string(seed), e);
+      }
     }
+    if (!per_bed.empty()) out.fingerprints.push_back(Fingerprint::mean(per_bed));
   }
   if (out.fingerprints.empty()) throw std::runtime_error("diagnosis: every fingerprint run failed");
   out.attribution = attributeResidual(out.baseline, out.fingerprints, out.noise, config.attribution);
@@ -119,9 +160,10 @@ EffectCalibration calibrateEffect(const PassSignals& measured, const TwinRunner&
   cal.setLogPath(log_path);
   EffectCalibration out;
   out.candidate = candidate;
+  const std::vector<unsigned> seeds = plan.beds(plan.calibration_beds);
+  const NoiseFloor noise_of_mean = noise.forTwinMean(static_cast<int>(seeds.size()));
   out.calibration = cal.run([&](const std::vector<double>& x) -> std::optional<double> {
-    const auto sim = twin(withEffect(plan.enabled, candidate, x[0]), plan.baseline_seed);
-    return whitenedChi2(resolveResiduals(measured, sim, config).residual, noise);
+    return whitenedChi2(meanResidual(measured, twin, withEffect(plan.enabled, candidate, x[0]), seeds, config), noise_of_mean);
   });
   if (!out.calibration.found)
     throw std::runtime_error("calibrateEffect: every evaluation of " + candidate.effect + " failed");

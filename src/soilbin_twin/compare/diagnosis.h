@@ -24,11 +24,21 @@ struct CandidateEffect {
   double lower = 0.0, upper = 1.0;  ///< calibration bounds [parameter unit]
 };
 
-/// Which runs a diagnosis makes: 1 baseline + replicates + one per candidate, all on
-/// `baseline_seed` except the replicates (common random numbers for the fingerprints).
+/// Which runs a diagnosis makes: 1 baseline + replicates + `fingerprint_beds` per candidate,
+/// all on `baseline_seed` except the replicates (common random numbers for the fingerprints).
 struct DiagnosisPlan {
   unsigned baseline_seed = 1;
   std::vector<unsigned> replicate_seeds = {2, 3, 4, 5, 6, 7};
+  /// Beds each fingerprint is measured on: the baseline's and the first replicates' (their
+  /// runs without the effect are made anyway); the fingerprint is the mean of the paired
+  /// differences, so the scatter of its runs falls as 1/beds. 1 .. 1 + replicates.
+  int fingerprint_beds = 1;
+  /// Beds each calibration evaluation, and each model the calibrated fit compares, is the
+  /// mean over (the same beds, in the same order): one chaotic run per evaluation makes the
+  /// χ² of neighbouring parameter values differ by bed noise. 1 .. 1 + replicates.
+  int calibration_beds = 1;
+  /// The first `n` beds: baseline_seed, then the replicate seeds in order.
+  std::vector<unsigned> beds(int n) const;
   std::vector<CandidateEffect> candidates;
   /// Effects already in the model (kept on in every run, e.g. after an earlier round).
   std::vector<EnabledEffect> enabled;
@@ -64,13 +74,19 @@ struct EffectCalibration {
 };
 
 /// Switch `candidate` on and calibrate its parameter on the whitened residual χ²
-/// (rᵀΣ⁻¹r over the valid components, Σ from `noise`) with the Calibrator, starting from
+/// (rᵀΣ⁻¹r over the valid components of the mean residual over plan.calibration_beds beds,
+/// Σ from `noise` for that mean: NoiseFloor::forTwinMean) with the Calibrator, starting from
 /// the candidate's step; a failed twin run (exception) is a failed evaluation. `log_path`
 /// ("" = none) makes it resumable.
 EffectCalibration calibrateEffect(const PassSignals& measured, const TwinRunner& twin,
                                   const CandidateEffect& candidate, const DiagnosisPlan& plan,
                                   const NoiseFloor& noise, const CompareConfig& config,
                                   const CalibratorConfig& calibrator, const std::string& log_path = "");
+
+/// The mean of the resolved residual vectors of the twin with `effects` on the beds `seeds`
+/// (valid where every one is).
+ResidualVector meanResidual(const PassSignals& measured, const TwinRunner& twin, const std::vector<EnabledEffect>& effects,
+                            const std::vector<unsigned>& seeds, const CompareConfig& config);
 
 /// rᵀΣ⁻¹r of a residual vector over its valid components.
 double whitenedChi2(const ResidualVector& d, const NoiseFloor& noise);

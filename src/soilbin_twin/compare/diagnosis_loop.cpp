@@ -38,6 +38,8 @@ DiagnosisSetup DiagnosisSetup::loadFile(const std::string& path, const EffectChe
     if (v != static_cast<double>(static_cast<unsigned>(v))) throw n.error("replicate_seeds", "must hold whole numbers");
     s.plan.replicate_seeds.push_back(static_cast<unsigned>(v));
   }
+  s.plan.fingerprint_beds = static_cast<int>(n.integer("fingerprint_beds", 1, Range::closed(1, 1.0 + s.plan.replicate_seeds.size())));
+  s.plan.calibration_beds = static_cast<int>(n.integer("calibration_beds", 1, Range::closed(1, 1.0 + s.plan.replicate_seeds.size())));
   for (const auto& c : n.children("catalog")) {
     CatalogEntry e;
     e.candidate.effect = c.text("effect");

@@ -55,8 +55,11 @@ SelectionResult selectModel(const PassSignals& measured, const TwinRunner& twin,
   const auto problems = selection.validate();
   if (!problems.empty()) throw std::invalid_argument("model selection: " + problems.front());
   SelectionResult out;
+  // every model on the mean of the same calibration beds, against that mean's noise
+  const std::vector<unsigned> seeds = plan.beds(plan.calibration_beds);
+  const NoiseFloor noise = diagnosis.noise.forTwinMean(static_cast<int>(seeds.size()));
   SelectedModel base;
-  base.residual = diagnosis.baseline;
+  base.residual = seeds.size() == 1 ? diagnosis.baseline : meanResidual(measured, twin, plan.enabled, seeds, config);
   base.effects = plan.enabled;
   out.models.push_back(base);
 
@@ -88,12 +91,15 @@ SelectionResult selectModel(const PassSignals& measured, const TwinRunner& twin,
           std::to_string(calibrator.max_evaluations) + " DEM evaluations)");
       try {
         const auto cal = calibrateEffect(measured, twin, c, plan, diagnosis.noise, config, calibrator,
-                                         log_dir.empty() ? "" : log_dir + "/calibration_log_" + c.effect + ".yaml");
+                                         log_dir.empty() ? ""
+                                         : log_dir + "/calibration_log_" + c.effect +
+                                               // another bed count is another objective: never resume its log
+                                               (seeds.size() > 1 ? "_beds" + std::to_string(seeds.size()) : "") + ".yaml");
         m.calibration = cal.calibration;
         m.value = cal.calibration.best_x[0];
         m.effects = cal.effects;
         m.evaluations = cal.calibration.objective_calls;
-        m.residual = resolveResiduals(measured, twin(cal.effects, plan.baseline_seed), config).residual;
+        m.residual = meanResidual(measured, twin, cal.effects, seeds, config);
         say("  " + c.effect + ": " + c.parameter + " = " + core::formatNumber(m.value) + ", whitened chi2 " +
             core::formatNumber(cal.calibration.best_value));
       } catch (const std::exception& e) {
@@ -129,7 +135,7 @@ SelectionResult selectModel(const PassSignals& measured, const TwinRunner& twin,
   double best_ic = std::numeric_limits<double>::infinity();
   for (auto& m : out.models) {
     if (m.failed) continue;
-    m.chi2 = whitenedChi2On(m.residual, diagnosis.noise, use);
+    m.chi2 = whitenedChi2On(m.residual, noise, use);
     m.ic = m.chi2 + m.parameters * out.penalty;
     best_ic = std::min(best_ic, m.ic);
   }
@@ -166,7 +172,7 @@ SelectionResult selectModel(const PassSignals& measured, const TwinRunner& twin,
   out.ambiguous = second && !second->effect.empty() && !best.effect.empty() && odds_vs_second < selection.ambiguity_odds;
   if (second) {
     for (Eigen::Index i : use) {
-      const double d = (best.residual.value[i] - second->residual.value[i]) / diagnosis.noise.sigma[i];
+      const double d = (best.residual.value[i] - second->residual.value[i]) / noise.sigma[i];
       out.differences.push_back({diagnosis.baseline.names[static_cast<std::size_t>(i)], d});
     }
     std::sort(out.differences.begin(), out.differences.end(),
@@ -227,6 +233,7 @@ SelectionResult selectModel(const PassSignals& measured, const TwinRunner& twin,
       << (second && !second->effect.empty() ? ", " + oddsText(odds_vs_second) + " against " + second->effect : "")
       << ".";
   }
+  if (!att.not_detectable.empty()) v << " " << notDetectableText(att) << ".";
   out.verdict = v.str();
   say(out.verdict);
   return out;

@@ -338,3 +338,110 @@ TEST(Attribution, WilsonHilfertyMatchesKnownQuantile) {
   // Wilson–Hilferty median: k (1 − 2/(9k))³ maps to z = 0.
   EXPECT_NEAR(chi2ZScore(30.0 * std::pow(1.0 - 2.0 / 270.0, 3), 30), 0.0, 1e-12);
 }
+
+namespace {
+
+/// A twin whose contact network is chaotic: every run, with or without an effect, is a new
+/// draw of its bed noise (white, kSigma per component). The noise floor from `replicates`
+/// such runs; the fingerprint of `effect` scaled by `gain` as the mean of `beds` paired
+/// differences (on − off)/step, each on its own bed.
+struct ChaoticTwin {
+  std::mt19937 rng{2027};
+  std::normal_distribution<double> n{0.0, kSigma};
+  ResidualVector draw() {
+    ResidualVector r = emptyResidual();
+    for (Eigen::Index i = 0; i < r.value.size(); ++i) r.value[i] = n(rng);
+    return r;
+  }
+  NoiseFloor floor(int replicates) {
+    std::vector<ResidualVector> reps;
+    for (int k = 0; k < replicates; ++k) reps.push_back(draw());
+    return NoiseFloor::fromReplicates(reps, kCfg.noise);
+  }
+  Fingerprint fingerprint(const std::string& effect, double gain, int beds) {
+    std::vector<Fingerprint> per_bed;
+    for (int b = 0; b < beds; ++b) {
+      ResidualVector on = draw();
+      on.value += gain * makeFp(effect).s;  // step 1: the effect's change on top of a new draw
+      Fingerprint f = Fingerprint::fromRuns(effect, "phi", 1.0, draw(), on);
+      per_bed.push_back(f);
+    }
+    return Fingerprint::mean(per_bed);
+  }
+};
+
+}  // namespace
+
+TEST(Attribution, FingerprintWithinTheScatterOfItsOwnRunsIsNotDetectable) {
+  // The old test ‖s̃·step‖² ≥ min_fingerprint_chi2 (1) passes any fingerprint of a chaotic
+  // twin: two runs differ by two beds' noise, ‖s̃‖² ≈ m = 34 with no effect at all, and the
+  // detectable amplitude computed from it is an artefact of that noise.
+  ChaoticTwin twin;
+  const NoiseFloor noise = twin.floor(200);
+  EXPECT_NEAR(noise.twin_bed_share, 0.5, 1e-12);  // measurement_variance_ratio 1
+  const Fingerprint pure_noise = twin.fingerprint("rate_damping", 0.0, 1);
+  const Fingerprint real = twin.fingerprint("capillary_cohesion", 1.0, 1);
+  const auto res = attributeResidual(observed({{"capillary_cohesion", 0.3}}, 19), {pure_noise, real}, noise, kCfg.attribution);
+  const auto& n = byName(res, "rate_damping");
+  EXPECT_GT(n.resolution_z, -3.0);
+  EXPECT_LT(n.resolution_z, kCfg.attribution.significance_sigma);
+  EXPECT_FALSE(n.detectable);
+  EXPECT_FALSE(n.significant);
+  EXPECT_TRUE(std::isinf(n.detectable_amplitude));
+  ASSERT_EQ(res.not_detectable, std::vector<std::string>{"rate_damping"});
+  EXPECT_NE(res.summary.find("Not detectable here, so not tested"), std::string::npos) << res.summary;
+  EXPECT_NE(res.summary.find("rate_damping"), std::string::npos) << res.summary;
+  // the real one stands out, and its detectable amplitude is that of the noiseless
+  // fingerprint: its norm less what the runs' scatter adds (a few per cent off, not 2x)
+  const auto& c = byName(res, "capillary_cohesion");
+  EXPECT_TRUE(c.detectable);
+  EXPECT_GT(c.resolution_z, 10.0);
+  Fingerprint exact = makeFp("capillary_cohesion");
+  const auto ref = attributeResidual(observed({{"capillary_cohesion", 0.3}}, 19), {exact},
+                                     NoiseFloor{noise.covariance, noise.sigma, noise.replicates, 0.0}, kCfg.attribution);
+  EXPECT_NEAR(c.detectable_amplitude, ref.ranking.front().detectable_amplitude, 0.1 * ref.ranking.front().detectable_amplitude);
+}
+
+TEST(Attribution, MoreFingerprintBedsResolveAWeakEffect) {
+  // An effect whose change at the step is about a third of one bed pair's scatter: not
+  // resolved on one bed, resolved as the mean over eight (the scatter falls as 1/beds).
+  ChaoticTwin twin;
+  const NoiseFloor noise = twin.floor(200);
+  const auto one = attributeResidual(observed({}, 23), {twin.fingerprint("capillary_cohesion", 0.15, 1)}, noise, kCfg.attribution);
+  const auto eight = attributeResidual(observed({}, 23), {twin.fingerprint("capillary_cohesion", 0.15, 8)}, noise, kCfg.attribution);
+  EXPECT_FALSE(one.ranking.front().detectable) << "z " << one.ranking.front().resolution_z;
+  EXPECT_TRUE(eight.ranking.front().detectable) << "z " << eight.ranking.front().resolution_z;
+  EXPECT_EQ(twin.fingerprint("capillary_cohesion", 0.15, 8).beds, 8);
+}
+
+TEST(Fingerprint, MeanOverBedsRefusesMixedEffectsOrSteps) {
+  Fingerprint a = makeFp("rate_damping"), b = makeFp("rate_damping");
+  b.s *= 3.0;
+  const Fingerprint m = Fingerprint::mean({a, b});
+  EXPECT_EQ(m.beds, 2);
+  EXPECT_TRUE(m.s.isApprox(2.0 * a.s));
+  EXPECT_THROW(Fingerprint::mean({}), std::invalid_argument);
+  b.step = 2.0;
+  EXPECT_THROW(Fingerprint::mean({a, b}), std::invalid_argument);
+  b = makeFp("capillary_cohesion");
+  EXPECT_THROW(Fingerprint::mean({a, b}), std::invalid_argument);
+}
+
+TEST(NoiseFloor, MeanOfTwinBedsLeavesTheMeasuredBedsNoise) {
+  // Σ = (1 + ratio)·S + floor²·I; against the mean of K twin beds: (ratio + 1/K)·S + floor²·I
+  ChaoticTwin twin;
+  const NoiseFloor one = twin.floor(50);
+  const double floor2 = kCfg.noise.min_sigma * kCfg.noise.min_sigma;
+  EXPECT_DOUBLE_EQ(one.floor_variance, floor2);
+  const NoiseFloor four = one.forTwinMean(4);
+  for (Eigen::Index i : {Eigen::Index(0), Eigen::Index(7)}) {
+    const double S = (one.covariance(i, i) - floor2) / 2.0;  // ratio 1
+    EXPECT_NEAR(four.covariance(i, i), 1.25 * S + floor2, 1e-15);
+    EXPECT_NEAR(four.sigma[i], std::sqrt(1.25 * S + floor2), 1e-15);
+    EXPECT_NEAR(four.covariance(i, 3), 0.625 * one.covariance(i, 3), 1e-15);
+  }
+  EXPECT_TRUE(one.forTwinMean(1).covariance.isApprox(one.covariance));
+  const NoiseFloor exact = NoiseFloor::uniform(34, kSigma);  // no bed scatter: unchanged
+  EXPECT_TRUE(exact.forTwinMean(4).covariance.isApprox(exact.covariance));
+  EXPECT_THROW(one.forTwinMean(0), std::invalid_argument);
+}

@@ -253,3 +253,34 @@ TEST(ModelSelection, TwoCandidatesTheDataCannotTellApartAreNamedAndNotAdded) {
     EXPECT_DOUBLE_EQ(asked.models[i].chi2, r.models[i].chi2);
   }
 }
+
+TEST(ModelSelection, CalibrationBedsCompareEveryModelOnTheMeanOfTheSameBeds) {
+  const auto measured = toyTwin({{"soil_tool_adhesion", 0.6}}, 98);
+  DiagnosisPlan p = plan();
+  p.fingerprint_beds = 2;
+  p.calibration_beds = 3;
+  EXPECT_EQ(p.beds(3), (std::vector<unsigned>{1, 2, 3}));  // the baseline's bed, then the replicates'
+  int runs = 0;
+  const TwinRunner counted = [&](const std::vector<EnabledEffect>& e, unsigned seed) {
+    ++runs;
+    return runToy(e, seed);
+  };
+  const auto d = diagnose(measured, counted, p, kCfg);
+  EXPECT_EQ(runs, 1 + 6 + 4 * 2);  // baseline, replicates, four fingerprints on two beds
+  for (const auto& f : d.fingerprints) EXPECT_EQ(f.beds, 2);
+  const auto r = selectModel(measured, runToy, d, p, kCfg, selectionCalibrator(), SelectionConfig{});
+  EXPECT_EQ(r.chosen, "soil_tool_adhesion") << r.verdict;
+  EXPECT_NEAR(r.models.front().value, 0.6, 0.06);
+  const NoiseFloor of_mean = d.noise.forTwinMean(3);
+  for (const auto& m : r.models) {
+    const ResidualVector mean = meanResidual(measured, runToy, m.effects, {1, 2, 3}, kCfg);
+    EXPECT_TRUE(m.residual.value.isApprox(mean.value)) << m.name() << ": not the mean over beds 1-3";
+    EXPECT_NEAR(m.chi2, whitenedChi2(mean, of_mean), 1e-9 * m.chi2) << m.name();
+  }
+  // the calibration's objective is the same mean against the same noise
+  const auto cal = calibrateEffect(measured, runToy, p.candidates[1], p, d.noise, kCfg, selectionCalibrator());
+  EXPECT_NEAR(cal.calibration.best_value, whitenedChi2(meanResidual(measured, runToy, cal.effects, {1, 2, 3}, kCfg), of_mean),
+              1e-9 * cal.calibration.best_value);
+  p.calibration_beds = 8;
+  EXPECT_THROW(p.validate(3), std::invalid_argument);
+}

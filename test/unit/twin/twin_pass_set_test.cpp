@@ -119,6 +119,19 @@ TEST(DiagnosisConfig, CatalogCheckedAgainstTheEffectRegistryAtLoad) {
   EXPECT_NE(upper.find("[0, 1000]"), std::string::npos) << upper;
   const auto fixed = messageOf([&] { load(write("diag_fixed.yaml", "{effect: depth_compaction, parameter: cohesion_gradient_j_per_m4, step: 6e6, lower: 0, upper: 4e7, fixed: {reference_height: 0.09}}")); });
   EXPECT_NE(fixed.find("catalog[0].fixed.reference_height"), std::string::npos) << fixed;
+  // fingerprint_beds: the baseline's bed and the replicates' (six here), so 1 .. 7
+  auto beds = [&](const std::string& name, const std::string& value) {
+    return writeTemp(name, "diagnosis:\n  compare_file: " + data + "compare_tiny.yaml\n  pass_set_file: " + data +
+                               "pass_set_tiny.yaml\n  baseline_seed: 1\n  replicate_seeds: [2, 3, 4, 5, 6, 7]\n"
+                               "  fingerprint_beds: " + value + "\n  catalog:\n    - {effect: capillary_cohesion, "
+                               "parameter: surface_tension_n_per_m, step: 50, lower: 0, upper: 400}\n");
+  };
+  EXPECT_EQ(load(beds("diag_beds_ok.yaml", "7")).plan.fingerprint_beds, 7);
+  EXPECT_EQ(load(good).plan.fingerprint_beds, 1);  // absent: one bed, as before
+  const auto too_many = messageOf([&] { load(beds("diag_beds.yaml", "8")); });
+  EXPECT_NE(too_many.find("diag_beds.yaml"), std::string::npos) << too_many;
+  EXPECT_NE(too_many.find("fingerprint_beds"), std::string::npos) << too_many;
+  EXPECT_NE(too_many.find("8"), std::string::npos) << too_many;
   // without the check (the compare layer alone) the same file loads: the check is the engine's
   EXPECT_NO_THROW(compare::DiagnosisSetup::loadFile(write("diag_effect2.yaml", "{effect: capilary_cohesion, parameter: x, step: 50, lower: 0, upper: 400}")));
 }

@@ -9,6 +9,9 @@ diagnosis:
   pass_set_file: pass_set_tiny.yaml
   baseline_seed: 1001
   replicate_seeds: [1002, 1003, 1004, 1005, 1006, 1007]
+  # each fingerprint is the mean over the baseline's bed and the first two replicates': the
+  # tiny bed is chaotic, so one pair of runs differs by two beds' noise whatever the effect
+  fingerprint_beds: 3
   catalog:
     - {effect: depth_compaction, parameter: cohesion_gradient_j_per_m4, step: 6.0e+6, lower: 0.0, upper: 4.0e+7,
        fixed: {reference_height_m: 0.09}}
