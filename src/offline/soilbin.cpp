@@ -302,10 +302,13 @@ int printPlan(const soilbin_twin::compare::DiagnosisSetup& setup, const soilbin_
   const auto& plan = setup.plan;
   const int screened = static_cast<int>(plan.candidates.size());
   std::printf("diagnosis plan (%s)\n  DEM evaluations of the pass set: 1 baseline (seed %u) + %zu replicate beds + %d "
-              "fingerprints = %zu, then at most %d x %d calibration evaluations (top %d candidates)\n",
-              setup.source.c_str(), plan.baseline_seed, plan.replicate_seeds.size(), screened,
-              1 + plan.replicate_seeds.size() + plan.candidates.size(), std::min(setup.selection.top_k, screened),
-              setup.calibrator.max_evaluations, setup.selection.top_k);
+              "fingerprints x %d bed%s = %zu, then at most %d x %d x %d calibration evaluations (top %d candidates, "
+              "%d bed%s each)\n",
+              setup.source.c_str(), plan.baseline_seed, plan.replicate_seeds.size(), screened, plan.fingerprint_beds,
+              plan.fingerprint_beds == 1 ? "" : "s",
+              1 + plan.replicate_seeds.size() + plan.candidates.size() * static_cast<std::size_t>(plan.fingerprint_beds),
+              std::min(setup.selection.top_k, screened), setup.calibrator.max_evaluations, plan.calibration_beds,
+              setup.selection.top_k, plan.calibration_beds, plan.calibration_beds == 1 ? "" : "s");
   std::printf("  selection: %s penalty, an effect is added at odds >= %g against the baseline, a pair within odds %g "
               "is ambiguous%s\n",
               setup.selection.criterion.c_str(), setup.selection.min_odds, setup.selection.ambiguity_odds,
