@@ -257,7 +257,8 @@ AttributionResult attributeResidual(const ResidualVector& baseline, const std::v
     const auto& f = fps[static_cast<std::size_t>(k)];
     const double change = St.col(k).squaredNorm() * f.step * f.step;
     const double scatter = runScatter(f);
-    if (scatter > 0.0) resolution_z[static_cast<std::size_t>(k)] = chi2ZScore(change / scatter, static_cast<int>(m));
+    // over the directions left after the projection (res.dof), where s̃ and its scatter live
+    if (scatter > 0.0) resolution_z[static_cast<std::size_t>(k)] = chi2ZScore(change / scatter, res.dof);
     detectable[static_cast<std::size_t>(k)] =
         change >= std::max(cfg.min_fingerprint_chi2, 1e-300) && resolution_z[static_cast<std::size_t>(k)] > thr;
     if (!detectable[static_cast<std::size_t>(k)]) Sd.col(k).setZero();
@@ -281,7 +282,7 @@ AttributionResult attributeResidual(const ResidualVector& baseline, const std::v
     const double ss = St.col(k).squaredNorm(), sr = St.col(k).dot(rt);
     c.detectable = detectable[static_cast<std::size_t>(k)];
     c.resolution_z = resolution_z[static_cast<std::size_t>(k)];
-    const double ss_signal = ss - static_cast<double>(m) * runScatter(f) / (f.step * f.step);
+    const double ss_signal = ss - static_cast<double>(res.dof) * runScatter(f) / (f.step * f.step);
     c.detectable_amplitude = c.detectable && ss_signal > 0.0 ? t / std::sqrt(ss_signal) : std::numeric_limits<double>::infinity();
     if (ss > 0.0) {
       c.score = sr * sr / ss;
