@@ -6,7 +6,8 @@
 // at least half. Second case, the same with another hidden effect: the one of the worked
 // example (particle_interlocking_effect.cpp, one new file), which the catalog must list.
 // Negative control: data made by the baseline itself on another bed: the verdict is "no
-// missing effect", no candidate is significant and none is added.
+// missing effect", no candidate is significant and none is added. The catalog is narrowed to
+// the admissible ranges first, as `soilbin diagnose` does, and every calibration stays inside.
 // The DEM is deterministic (same binary and thread count: bitwise the same run, with or
 // without cached beds), so these are fixed outcomes, not draws; the note of issue #6 lists
 // the margins of the run that set them.
@@ -21,6 +22,7 @@
 
 #include "soilbin_twin/compare/diagnosis_loop.h"
 #include "soilbin_twin/dem/effects/registry.h"
+#include "soilbin_twin/twin/effect_admissibility.h"
 #include "soilbin_twin/twin/pass_set.h"
 #include "twin_test_passes.h"
 
@@ -29,10 +31,24 @@ namespace {
 namespace fs = std::filesystem;
 const std::string kData = std::string(SOILBIN_SOURCE_DIR) + "/test/data/twin/tiny/";
 
-/// The shipped tiny diagnosis plus the worked example's one-file effect, registered only in
+/// The catalog ranges of the shipped tiny diagnosis narrowed to what the engine can run, as
+/// `soilbin diagnose` narrows them before any DEM run (issue #15 item 5), and what changed.
+struct NarrowedSetup {
+  compare::DiagnosisSetup setup;
+  std::vector<AdmissibleRange> ranges;
+  std::vector<std::string> changes;
+};
+NarrowedSetup narrowedTinySetup() {
+  NarrowedSetup n{compare::DiagnosisSetup::loadFile(kData + "diagnosis_tiny.yaml", twin::effectRegistryCheck()), {}, {}};
+  n.ranges = admissibleRanges(n.setup, PassSetConfig::loadFile(n.setup.pass_set_file));
+  n.changes = narrowToAdmissible(n.setup, n.ranges);
+  return n;
+}
+
+/// The narrowed tiny diagnosis plus the worked example's one-file effect, registered only in
 /// this test (particle_interlocking_effect.cpp).
 compare::DiagnosisSetup setupWithExampleEffect() {
-  auto s = compare::DiagnosisSetup::loadFile(kData + "diagnosis_tiny.yaml", twin::effectRegistryCheck());
+  auto s = narrowedTinySetup().setup;
   const compare::CandidateEffect example{"particle_interlocking", "friction_increase", 0.2, 0.0, 1.0};
   s.catalog.push_back({example, {}});
   s.plan.candidates.push_back(example);
@@ -116,6 +132,14 @@ void expectCoherentSelection(const compare::SelectionResult& s) {
   }
   EXPECT_TRUE(has_baseline) << "the baseline is a candidate too";
   EXPECT_NEAR(sum, 1.0, 1e-9);
+  // every calibration evaluation stays inside the candidate's admissible (narrowed) range
+  for (const auto& m : s.models)
+    for (const auto& c : SharedTwin::get().setup.plan.candidates)
+      if (c.effect == m.effect && c.parameter == m.parameter)
+        for (const auto& e : m.calibration.history) {
+          EXPECT_GE(e.x[0], c.lower) << m.effect;
+          EXPECT_LE(e.x[0], c.upper) << m.effect << " calibrated outside its admissible range";
+        }
   if (s.ambiguous) {
     EXPECT_TRUE(s.chosen.empty()) << s.verdict;
     EXPECT_NE(s.verdict.find(s.models[0].effect), std::string::npos) << s.verdict;
@@ -165,6 +189,24 @@ TEST(TwinDiagnosisEndToEnd, OneFileEffectIsInTheCatalogFoundAddedAndCalibrated) 
     if (m.effect == "soil_tool_friction") {
       EXPECT_LT(m.probability, r.selection.models.front().probability) << r.selection.verdict;
     }
+}
+
+TEST(TwinDiagnosisEndToEnd, CatalogIsNarrowedToWhatTheEngineCanRunBeforeAnyDemStep) {
+  // On the tiny bed the soft sensor bounds depth compaction (its contacts with the soil) and
+  // soil-tool adhesion (the sensor against the tool); the loop runs on the narrowed catalog.
+  const auto n = narrowedTinySetup();
+  ASSERT_EQ(n.changes.size(), 2u);
+  EXPECT_NE(n.changes[0].find("depth_compaction"), std::string::npos) << n.changes[0];
+  EXPECT_NE(n.changes[0].find("sandy_soil-displacement_sensor"), std::string::npos) << n.changes[0];
+  EXPECT_NE(n.changes[1].find("soil_tool_adhesion"), std::string::npos) << n.changes[1];
+  EXPECT_NE(n.changes[1].find("displacement_sensor-wall_and_tools"), std::string::npos) << n.changes[1];
+  for (const auto& r : n.ranges)
+    for (const auto& c : SharedTwin::get().setup.plan.candidates)
+      if (c.effect == r.effect && c.parameter == r.parameter) {
+        ASSERT_TRUE(r.admissible_upper.has_value()) << r.effect;
+        EXPECT_LE(c.upper, *r.admissible_upper) << r.effect;
+        EXPECT_LE(c.step, c.upper) << r.effect;
+      }
 }
 
 TEST(TwinDiagnosisEndToEnd, BaselineDataReportNoMissingEffect) {
