@@ -7,6 +7,7 @@ issue 14, and writes figures in the style of the paper's Figs 10, 14 and 16 to W
 Windows along the box (the tool tip's travel x from the box's start, L the box length): the
 steady window is 0.2 L .. 0.65 L (for the paper's 3 m: 0.6 .. 1.95 m, after the entry rise and
 before the last metre's wall rise), the end window the last third."""
+import math
 import os
 import re
 import sys
@@ -92,7 +93,7 @@ def main():
                      f"{meta.get('bulk_density_kg_per_m3', 0):.0f} kg/m^3 (away from the walls "
                      f"{meta.get('core_bulk_density_kg_per_m3', 0):.0f})", f"{PAPER['bulk_density']:.0f} kg/m^3 (within 5 %)",
                      verdict(abs(meta.get("bulk_density_kg_per_m3", 0) / PAPER["bulk_density"] - 1) <= TARGETS["bulk_density_rel"])))
-        cached = c["prepare_s"] < 5.0 or c["prepare_s"] != c["prepare_s"]  # (nan: no cost line after a blow-up)
+        cached = c["prepare_s"] < 5.0 or math.isnan(c["prepare_s"])  # (nan: no cost line after a blow-up)
         rows.append((f"{tool}: bed and tool ready", "not timed here (read from the cache, or the run blew up)" if cached else
                      f"{c['prepare_s']:.0f} s (deposition, trench and sensor, tool)",
                      f"<= {TARGETS['bed_build_s']:.0f} s per seed", "" if cached else verdict(c["prepare_s"] <= TARGETS["bed_build_s"])))

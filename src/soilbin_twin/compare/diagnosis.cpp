@@ -29,10 +29,9 @@ void DiagnosisPlan::validate(int min_replicates) const {
   }
 }
 
-std::vector<unsigned> DiagnosisPlan::beds(int n) const {
-  std::vector<unsigned> out{baseline_seed};
-  for (std::size_t k = 0; k < replicate_seeds.size() && static_cast<int>(out.size()) < n; ++k) out.push_back(replicate_seeds[k]);
-  return out;
+std::vector<unsigned> DiagnosisResult::beds(int n) const {
+  const std::size_t k = std::min(bed_seeds.size(), static_cast<std::size_t>(std::max(n, 0)));
+  return {bed_seeds.begin(), bed_seeds.begin() + static_cast<std::ptrdiff_t>(k)};
 }
 
 ResidualVector meanResidual(const PassSignals& measured, const TwinRunner& twin, const std::vector<EnabledEffect>& effects,
@@ -107,9 +106,7 @@ DiagnosisResult diagnose(const PassSignals& measured, const TwinRunner& twin, co
   out.baseline = resolveResiduals(measured, twin(plan.enabled, plan.baseline_seed), config).residual;
   ++out.twin_runs;
   std::vector<ResidualVector> reps;
-  // the beds a fingerprint is measured on, with their runs without the effect
-  std::vector<std::pair<unsigned, const ResidualVector*>> beds{{plan.baseline_seed, &out.baseline}};
-  std::vector<unsigned> rep_seeds;
+  out.bed_seeds = {plan.baseline_seed};
   auto failed = [&](const std::string& what, const std::exception& e) {
     out.failures.push_back(what + ": " + e.what());
     say("  " + what + " FAILED, left out: " + e.what());
@@ -119,7 +116,7 @@ DiagnosisResult diagnose(const PassSignals& measured, const TwinRunner& twin, co
     ++out.twin_runs;
     try {
       reps.push_back(resolveResiduals(measured, twin(plan.enabled, s), config).residual);
-      rep_seeds.push_back(s);
+      out.bed_seeds.push_back(s);
     } catch (const std::exception& e) {
       failed("replicate seed " + std::to_string(s), e);
     }
@@ -128,17 +125,18 @@ DiagnosisResult diagnose(const PassSignals& measured, const TwinRunner& twin, co
     throw std::runtime_error("diagnosis: only " + std::to_string(reps.size()) + " replicate beds ran, " +
                              std::to_string(config.noise.min_replicates) + " needed for a noise floor");
   out.noise = NoiseFloor::fromReplicates(reps, config.noise);
-  for (std::size_t k = 0; k < rep_seeds.size() && static_cast<int>(beds.size()) < plan.fingerprint_beds; ++k)
-    beds.emplace_back(rep_seeds[k], &reps[k]);
+  const std::vector<unsigned> beds = out.beds(plan.fingerprint_beds);
   for (const auto& c : plan.candidates) {
     std::vector<Fingerprint> per_bed;
-    for (const auto& [seed, off] : beds) {
+    for (std::size_t k = 0; k < beds.size(); ++k) {
+      const unsigned seed = beds[k];
+      const ResidualVector& off = k == 0 ? out.baseline : reps[k - 1];  // bed_seeds: the baseline, then reps' seeds
       say(tag() + "fingerprint " + c.effect + " " + c.parameter + " = " + core::formatNumber(c.step) +
           (beds.size() > 1 ? ", bed seed " + std::to_string(seed) : ""));
       ++out.twin_runs;
       try {
         const auto on = resolveResiduals(measured, twin(withEffect(plan.enabled, c, c.step), seed), config);
-        per_bed.push_back(Fingerprint::fromRuns(c.effect, c.parameter, c.step, *off, on.residual));
+        per_bed.push_back(Fingerprint::fromRuns(c.effect, c.parameter, c.step, off, on.residual));
       } catch (const std::exception& e) {
         failed("fingerprint " + c.effect + " on bed seed " + std::to_string(seed), e);
       }
@@ -153,15 +151,15 @@ DiagnosisResult diagnose(const PassSignals& measured, const TwinRunner& twin, co
 
 EffectCalibration calibrateEffect(const PassSignals& measured, const TwinRunner& twin,
                                   const CandidateEffect& candidate, const DiagnosisPlan& plan,
-                                  const NoiseFloor& noise, const CompareConfig& config,
+                                  const DiagnosisResult& diagnosis, const CompareConfig& config,
                                   const CalibratorConfig& calibrator, const std::string& log_path) {
   if (!twin) throw std::invalid_argument("calibrateEffect: no twin runner");
   Calibrator cal({{candidate.parameter, candidate.lower, candidate.upper, candidate.step}}, calibrator);
   cal.setLogPath(log_path);
   EffectCalibration out;
   out.candidate = candidate;
-  const std::vector<unsigned> seeds = plan.beds(plan.calibration_beds);
-  const NoiseFloor noise_of_mean = noise.forTwinMean(static_cast<int>(seeds.size()));
+  const std::vector<unsigned> seeds = diagnosis.beds(plan.calibration_beds);
+  const NoiseFloor noise_of_mean = diagnosis.noise.forTwinMean(static_cast<int>(seeds.size()));
   out.calibration = cal.run([&](const std::vector<double>& x) -> std::optional<double> {
     return whitenedChi2(meanResidual(measured, twin, withEffect(plan.enabled, candidate, x[0]), seeds, config), noise_of_mean);
   });

@@ -29,16 +29,15 @@ struct CandidateEffect {
 struct DiagnosisPlan {
   unsigned baseline_seed = 1;
   std::vector<unsigned> replicate_seeds = {2, 3, 4, 5, 6, 7};
-  /// Beds each fingerprint is measured on: the baseline's and the first replicates' (their
-  /// runs without the effect are made anyway); the fingerprint is the mean of the paired
-  /// differences, so the scatter of its runs falls as 1/beds. 1 .. 1 + replicates.
+  /// Beds each fingerprint is measured on: the baseline's and the first replicates' that ran
+  /// (DiagnosisResult::beds; their runs without the effect are made anyway); the fingerprint
+  /// is the mean of the paired differences, so the scatter of its runs falls as 1/beds.
+  /// 1 .. 1 + replicates.
   int fingerprint_beds = 1;
   /// Beds each calibration evaluation, and each model the calibrated fit compares, is the
   /// mean over (the same beds, in the same order): one chaotic run per evaluation makes the
   /// χ² of neighbouring parameter values differ by bed noise. 1 .. 1 + replicates.
   int calibration_beds = 1;
-  /// The first `n` beds: baseline_seed, then the replicate seeds in order.
-  std::vector<unsigned> beds(int n) const;
   std::vector<CandidateEffect> candidates;
   /// Effects already in the model (kept on in every run, e.g. after an earlier round).
   std::vector<EnabledEffect> enabled;
@@ -58,6 +57,12 @@ struct DiagnosisResult {
   /// stops if fewer than min_replicates remain); a failed candidate is left out of the
   /// attribution. A failed baseline stops the diagnosis.
   std::vector<std::string> failures;
+  /// The beds whose runs without an effect finished: the baseline's seed, then the
+  /// replicates' in plan order (a failed replicate is not among them).
+  std::vector<unsigned> bed_seeds;
+  /// The first `n` of bed_seeds (all of them when fewer ran): the beds of fingerprints and
+  /// calibrations (DiagnosisPlan::fingerprint_beds, calibration_beds).
+  std::vector<unsigned> beds(int n) const;
 };
 
 /// Baseline → replicates → fingerprints → attribution (attribution.h); failed replicate and
@@ -74,13 +79,13 @@ struct EffectCalibration {
 };
 
 /// Switch `candidate` on and calibrate its parameter on the whitened residual χ²
-/// (rᵀΣ⁻¹r over the valid components of the mean residual over plan.calibration_beds beds,
-/// Σ from `noise` for that mean: NoiseFloor::forTwinMean) with the Calibrator, starting from
-/// the candidate's step; a failed twin run (exception) is a failed evaluation. `log_path`
-/// ("" = none) makes it resumable.
+/// (rᵀΣ⁻¹r over the valid components of the mean residual over the first
+/// plan.calibration_beds beds of `diagnosis`, Σ its noise floor for that mean:
+/// NoiseFloor::forTwinMean) with the Calibrator, starting from the candidate's step; a failed
+/// twin run (exception) is a failed evaluation. `log_path` ("" = none) makes it resumable.
 EffectCalibration calibrateEffect(const PassSignals& measured, const TwinRunner& twin,
                                   const CandidateEffect& candidate, const DiagnosisPlan& plan,
-                                  const NoiseFloor& noise, const CompareConfig& config,
+                                  const DiagnosisResult& diagnosis, const CompareConfig& config,
                                   const CalibratorConfig& calibrator, const std::string& log_path = "");
 
 /// The mean of the resolved residual vectors of the twin with `effects` on the beds `seeds`

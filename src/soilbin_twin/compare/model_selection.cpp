@@ -56,7 +56,7 @@ SelectionResult selectModel(const PassSignals& measured, const TwinRunner& twin,
   if (!problems.empty()) throw std::invalid_argument("model selection: " + problems.front());
   SelectionResult out;
   // every model on the mean of the same calibration beds, against that mean's noise
-  const std::vector<unsigned> seeds = plan.beds(plan.calibration_beds);
+  const std::vector<unsigned> seeds = diagnosis.beds(plan.calibration_beds);
   const NoiseFloor noise = diagnosis.noise.forTwinMean(static_cast<int>(seeds.size()));
   SelectedModel base;
   base.residual = seeds.size() == 1 ? diagnosis.baseline : meanResidual(measured, twin, plan.enabled, seeds, config);
@@ -90,7 +90,7 @@ SelectionResult selectModel(const PassSignals& measured, const TwinRunner& twin,
           core::formatNumber(c.upper) + "] (" + calibrator.algorithm + ", at most " +
           std::to_string(calibrator.max_evaluations) + " DEM evaluations)");
       try {
-        const auto cal = calibrateEffect(measured, twin, c, plan, diagnosis.noise, config, calibrator,
+        const auto cal = calibrateEffect(measured, twin, c, plan, diagnosis, config, calibrator,
                                          log_dir.empty() ? ""
                                          : log_dir + "/calibration_log_" + c.effect +
                                                // another bed count is another objective: never resume its log

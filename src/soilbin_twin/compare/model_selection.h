@@ -83,7 +83,7 @@ struct SelectionResult {
 };
 
 /// Calibrates the screened candidates of `diagnosis` (their score-test ranking) and compares
-/// them with the baseline as above. `twin` and `noise` as in calibrateEffect(); the log of
+/// them with the baseline as above. `twin` and `diagnosis` as in calibrateEffect(); the log of
 /// candidate k goes to `log_dir`/calibration_log_<effect>.yaml, or
 /// calibration_log_<effect>_beds<n>.yaml with plan.calibration_beds n > 1 ("" = none).
 SelectionResult selectModel(const PassSignals& measured, const TwinRunner& twin, const DiagnosisResult& diagnosis,

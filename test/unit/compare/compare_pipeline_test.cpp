@@ -93,7 +93,7 @@ void addCalibrateAndCheck(const PassSignals& measured, const std::string& expect
   CalibratorConfig cc;
   cc.max_evaluations = 30;
   cc.xtol_rel = 1e-4;
-  const auto cal = calibrateEffect(measured, runToy, top, plan(), d.noise, kCfg, cc);
+  const auto cal = calibrateEffect(measured, runToy, top, plan(), d, kCfg, cc);
   const auto& res = cal.calibration;
   ASSERT_TRUE(res.found);
   // Stated tolerance: the parameter is recovered within 10 %.
@@ -144,7 +144,7 @@ TEST(ComparePipeline, FailedTwinRunsAreHandledAndBadPlansRefused) {
   };
   CalibratorConfig cc;
   cc.max_evaluations = 30;
-  const auto cal = calibrateEffect(measured, fragile, plan().candidates[0], plan(), d.noise, kCfg, cc);
+  const auto cal = calibrateEffect(measured, fragile, plan().candidates[0], plan(), d, kCfg, cc);
   EXPECT_GT(cal.calibration.failed, 0);
   EXPECT_NEAR(cal.calibration.best_x[0], 2.0, 0.2);
   EXPECT_EQ(cal.calibration.failed, runs / 3);
@@ -259,13 +259,13 @@ TEST(ModelSelection, CalibrationBedsCompareEveryModelOnTheMeanOfTheSameBeds) {
   DiagnosisPlan p = plan();
   p.fingerprint_beds = 2;
   p.calibration_beds = 3;
-  EXPECT_EQ(p.beds(3), (std::vector<unsigned>{1, 2, 3}));  // the baseline's bed, then the replicates'
   int runs = 0;
   const TwinRunner counted = [&](const std::vector<EnabledEffect>& e, unsigned seed) {
     ++runs;
     return runToy(e, seed);
   };
   const auto d = diagnose(measured, counted, p, kCfg);
+  EXPECT_EQ(d.beds(3), (std::vector<unsigned>{1, 2, 3}));  // the baseline's bed, then the replicates'
   EXPECT_EQ(runs, 1 + 6 + 4 * 2);  // baseline, replicates, four fingerprints on two beds
   for (const auto& f : d.fingerprints) EXPECT_EQ(f.beds, 2);
   const auto r = selectModel(measured, runToy, d, p, kCfg, selectionCalibrator(), SelectionConfig{});
@@ -278,9 +278,30 @@ TEST(ModelSelection, CalibrationBedsCompareEveryModelOnTheMeanOfTheSameBeds) {
     EXPECT_NEAR(m.chi2, whitenedChi2(mean, of_mean), 1e-9 * m.chi2) << m.name();
   }
   // the calibration's objective is the same mean against the same noise
-  const auto cal = calibrateEffect(measured, runToy, p.candidates[1], p, d.noise, kCfg, selectionCalibrator());
+  const auto cal = calibrateEffect(measured, runToy, p.candidates[1], p, d, kCfg, selectionCalibrator());
   EXPECT_NEAR(cal.calibration.best_value, whitenedChi2(meanResidual(measured, runToy, cal.effects, {1, 2, 3}, kCfg), of_mean),
               1e-9 * cal.calibration.best_value);
   p.calibration_beds = 8;
   EXPECT_THROW(p.validate(3), std::invalid_argument);
+}
+
+TEST(ModelSelection, AReplicateBedThatFailedIsNoBedOfTheFingerprintsOrTheCalibration) {
+  // Bed 2 blows up whatever runs on it: it is left out of the noise floor, and the
+  // fingerprints and the calibration take the next beds that ran (1, 3, 4), not bed 2.
+  const auto measured = toyTwin({{"soil_tool_adhesion", 0.6}}, 98);
+  const TwinRunner bed2_fails = [](const std::vector<EnabledEffect>& e, unsigned seed) {
+    if (seed == 2) throw std::runtime_error("DEM blew up on bed 2");
+    return runToy(e, seed);
+  };
+  DiagnosisPlan p = plan();
+  p.fingerprint_beds = 3;
+  p.calibration_beds = 3;
+  const auto d = diagnose(measured, bed2_fails, p, kCfg);
+  EXPECT_EQ(d.bed_seeds, (std::vector<unsigned>{1, 3, 4, 5, 6, 7}));
+  EXPECT_EQ(d.beds(3), (std::vector<unsigned>{1, 3, 4}));
+  ASSERT_EQ(d.failures.size(), 1u) << "only the replicate run on bed 2 failed";
+  for (const auto& f : d.fingerprints) EXPECT_EQ(f.beds, 3) << f.effect;
+  const auto cal = calibrateEffect(measured, bed2_fails, p.candidates[1], p, d, kCfg, selectionCalibrator());
+  EXPECT_EQ(cal.calibration.failed, 0) << "a calibration evaluation ran on the failed bed";
+  EXPECT_NEAR(cal.calibration.best_x[0], 0.6, 0.06);
 }
