@@ -2,7 +2,7 @@
 # SPDX-License-Identifier: MIT
 """Writes the scene and the twin scenarios of bench/paper/run.sh into OUT_DIR: the paper's
 scene (config/twin/paper_scene.yaml: spheres of 2900 kg/m^3, filled to 0.45 m, the sensor 0.2 m
-deep) and its HP and sweep scenarios (paper_hp.yaml, paper_sweep.yaml) with all paths made
+deep; --model picks another of the paper's four soil models) and its HP and sweep scenarios (paper_hp.yaml, paper_sweep.yaml) with all paths made
 absolute, the bed LENGTH_M long and WIDTH_M wide (the paper: 3.0 x 0.7 m) centred on the
 sensor at bin x 1.5 m, and the active region of the twin (twin.active_region)."""
 import argparse
@@ -12,6 +12,23 @@ import yaml
 
 REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 TWIN = os.path.join(REPO, "config", "twin")
+
+
+# The paper's four soil models (section 2.9): the particle shape, the materials of Tables 1-3 and
+# the solids density. The estimated solid fraction sizes the number of bodies poured for the
+# 0.45 m fill: the paper's bulk density over the solids density (1402/2900 = 0.48 for spheres,
+# 1129/2900 = 0.39 for clumps); the spheres keep the scene's 0.55 (their deposited beds come out
+# about 8 % looser than the paper's, README "Paper-geometry benchmark").
+MODELS = {
+    "spheres_2900": {"shape": "sphere", "materials": "../dem/paper_materials_spheres.yaml", "density": 2900.0,
+                     "solid_fraction": None, "paper_bulk_density": 1402.0},
+    "spheres_2000": {"shape": "sphere", "materials": "../dem/paper_materials_spheres_2000.yaml", "density": 2000.0,
+                     "solid_fraction": None, "paper_bulk_density": 1009.0},
+    "clumps_2900": {"shape": "paper_clump", "materials": "../dem/paper_materials_clumps.yaml", "density": 2900.0,
+                    "solid_fraction": 0.40, "paper_bulk_density": 1129.0},
+    "clumps_2000": {"shape": "paper_clump", "materials": "../dem/paper_materials_clumps.yaml", "density": 2000.0,
+                    "solid_fraction": 0.40, "paper_bulk_density": 785.0},
+}
 
 
 def load(name):
@@ -34,6 +51,8 @@ def main():
     ap.add_argument("--ahead-m", type=float, default=0.3, help="active region ahead of the tool tip [m]")
     ap.add_argument("--no-region", action="store_true", help="integrate every sphere (no active region)")
     ap.add_argument("--no-sensor", action="store_true", help="the HP without the buried sensor")
+    ap.add_argument("--model", choices=sorted(MODELS), default="spheres_2900",
+                    help="the paper's soil model (section 2.9, Tables 1-3): particle shape and solids density")
     ap.add_argument("--sensor-yield-pa", type=float, default=0.0,
                     help="the sensor material's yield strength instead of the paper's 5.35e5 Pa (an experiment on the "
                          "soil-sensor stiffness, K1 = 5 R* min(Y1, Y2))")
@@ -45,15 +64,29 @@ def main():
     os.makedirs(a.out_dir, exist_ok=True)
 
     scene = load("paper_scene.yaml")
-    scene["dem"]["materials_file"] = absolute(scene["dem"]["materials_file"])
+    model = MODELS[a.model]
+    scene["dem"]["materials_file"] = absolute(model["materials"])
+    scene["bed"]["particle_shape"] = model["shape"]
+    if model["solid_fraction"]:
+        scene["bed"]["estimated_solid_fraction"] = model["solid_fraction"]
+    with open(scene["dem"]["materials_file"]) as f:
+        materials = yaml.safe_load(f)
+    changed = []
+    soil = materials["dem"]["materials"][scene["bed"]["particle_material"]]
+    if soil["density_kg_per_m3"] != model["density"]:
+        soil["density_kg_per_m3"] = model["density"]
+        changed.append(f"soil solids density {model['density']:.0f} kg/m^3")
     if a.sensor_yield_pa > 0:
-        with open(scene["dem"]["materials_file"]) as f:
-            materials = yaml.safe_load(f)
         materials["dem"]["materials"]["displacement_sensor"]["yield_strength_pa"] = a.sensor_yield_pa
+        changed.append(f"sensor yield strength {a.sensor_yield_pa:g} Pa")
+    if changed:
         scene["dem"]["materials_file"] = os.path.abspath(os.path.join(a.out_dir, "materials.yaml"))
         with open(scene["dem"]["materials_file"], "w") as f:
-            f.write("# SPDX-License-Identifier: MIT\n# written by bench/paper/make_configs.py (sensor yield strength changed)\n")
+            f.write("# SPDX-License-Identifier: MIT\n# written by bench/paper/make_configs.py from " + model["materials"] +
+                    ": " + ", ".join(changed) + "\n")
             yaml.safe_dump(materials, f, sort_keys=False)
+    with open(os.path.join(a.out_dir, "model.yaml"), "w") as f:  # read by summarize.py and table4.py
+        yaml.safe_dump({"model": a.model, "paper_bulk_density_kg_per_m3": model["paper_bulk_density"]}, f)
     scene["dem"]["threads"] = a.threads
     scene["bed"]["box_m"] = [a.length_m, a.width_m, scene["bed"]["box_m"][2]]
     scene["bed"]["seed"] = a.seed

@@ -17,8 +17,10 @@ import yaml
 PAPER = {
     "sensor_mm": (441.4, 18.7, 40.7),  # forward, up, left: the sensor's end displacement (Fig. 10)
     "sensor_still_mm": 1000.0,        # the sensor does not move for the first 1000 mm of HP travel
-    "bulk_density": 1402.0,           # kg/m^3, spheres of 2900 kg/m^3
+    "bulk_density": 1402.0,           # kg/m^3, spheres of 2900 kg/m^3 (another model's: WORK_DIR/config/model.yaml)
     "hp_cone_area_m2": 3.33e-4,       # projected cross-section of the HP cone
+    "hp_speed_mps": 0.5,              # the pass speed
+    "gyro_range_dps": 125.0,          # the MARG sensor's gyroscope range (section 2.3)
 }
 TARGETS = {"hp_wall_s": 1800.0, "sweep_wall_s": 1800.0, "bed_build_s": 600.0, "bulk_density_rel": 0.05,
            "sensor_forward_rel": 0.30}
@@ -58,21 +60,79 @@ def verdict(ok):
     return "met" if ok else "MISSED"
 
 
+FORCE = {"hp": "hp_cone_force_n", "sweep": "sweep_force_n"}
+
+
+def passRecord(work, tool):
+    """(path, columns from the box's start on, x in the box, metadata, (lo, hi, steady mean,
+    last-third mean) of the tool's force) of WORK_DIR/TOOL.run.yaml, or of the rows up to a
+    blow-up; None when the pass has not run."""
+    path = os.path.join(work, tool + ".run.yaml")
+    blown = os.path.join(work, tool + ".run.part.blowup.yaml")  # soilbin twin keeps the rows up to a blow-up
+    if not os.path.exists(path) and os.path.exists(blown):
+        path = blown
+    if not os.path.exists(path):
+        return None
+    data, meta = load_run(path)
+    start = meta.get("box_start_bin_x_m", 0.0)
+    keep = [k for k, v in enumerate(data["x_m"]) if v - start >= 0]  # the record's rest row at bin x 0 lies before the box
+    data = {c: [v[k] for k in keep] for c, v in data.items()}
+    x = [v - start for v in data["x_m"]]
+    length = max(x)
+    lo, hi = 0.2 * length, 0.65 * length
+    f = data[FORCE[tool]]
+    return path, data, x, meta, (lo, hi, mean(window(x, f, lo, hi)), mean(window(x, f, length * 2 / 3, length)))
+
+
+def sensorRotation(data, x):
+    """The sensor's rotation rate between rows (the pass at 0.5 m/s) against the paper's gyro
+    range (125 deg/s): a MARG sensor whose gyro saturates loses its orientation, and the
+    fused trajectory with it."""
+    q = list(zip(*(data[c] for c in ("sensor_qw", "sensor_qx", "sensor_qy", "sensor_qz"))))
+    rates, total = [], 0.0
+    for k in range(1, len(q)):
+        dot = min(1.0, abs(sum(a * b for a, b in zip(q[k], q[k - 1]))))
+        angle = 2.0 * math.acos(dot)
+        total += angle
+        dt = (x[k] - x[k - 1]) / PAPER["hp_speed_mps"]
+        if dt > 1e-9:
+            rates.append(math.degrees(angle / dt))
+    rates.sort()
+    over = sum(r > PAPER["gyro_range_dps"] for r in rates)
+    p90 = rates[int(0.9 * (len(rates) - 1))] if rates else float("nan")
+    return ("hp: sensor rotation", f"{math.degrees(total):.0f} deg in all; rate 90th percentile {p90:.0f} deg/s, "
+            f"highest {max(rates, default=float('nan')):.0f} deg/s; {over} of {len(rates)} rows above "
+            f"{PAPER['gyro_range_dps']:.0f} deg/s", f"the paper's gyro range: {PAPER['gyro_range_dps']:.0f} deg/s",
+            "SATURATES" if over else "within range")
+
+
+def fusedThroughTheChain(text):
+    """The `soilbin fuse` lines of hp.fuse.txt: quality and the error against the run record."""
+    quality = re.search(r"quality (\w+)", text)
+    error = re.search(r"end error ([\d.]+) mm \(([\d.]+) % of path", text)
+    notes = "; ".join(m.group(1) for m in re.finditer(r"note: ([^:\n]+)", text))
+    ours = (f"quality {quality.group(1) if quality else '?'}; end error "
+            f"{error.group(1) + ' mm (' + error.group(2) + ' % of path)' if error else '?'}" + (f"; {notes}" if notes else ""))
+    good = bool(quality and quality.group(1) == "good" and error and float(error.group(2)) <= 3.0)
+    return ("hp: sensor fused through the chain", ours, "quality good, end error <= 3 % of path (issue 12)", verdict(good))
+
+
 def main():
     work, tools = sys.argv[1], sys.argv[2:] or ["hp", "sweep"]
+    model_file = os.path.join(work, "config", "model.yaml")  # written by make_configs.py (absent: spheres_2900)
+    if os.path.exists(model_file):
+        with open(model_file) as f:
+            PAPER["bulk_density"] = yaml.safe_load(f)["paper_bulk_density_kg_per_m3"]
     figs = os.path.join(work, "figures")
     os.makedirs(figs, exist_ok=True)
     rows = []
     plots = {}
     for tool in tools:
-        path = os.path.join(work, tool + ".run.yaml")
-        blown = os.path.join(work, tool + ".run.part.blowup.yaml")  # soilbin twin keeps the rows up to a blow-up
-        if not os.path.exists(path) and os.path.exists(blown):
-            path = blown
-        if not os.path.exists(path):
+        record = passRecord(work, tool)
+        if record is None:
             rows.append((tool, "not run", "", ""))
             continue
-        data, meta = load_run(path)
+        path, data, x, meta, (lo, hi, steady, end) = record
         blew_up = "blow_up_time_s" in meta
         if blew_up:
             rows.append((f"{tool}: DEM blow-up", f"at t = {meta['blow_up_time_s']:.3f} s, cart x {data['x_m'][-1]:.3f} m: "
@@ -80,15 +140,8 @@ def main():
                          "the whole pass", "MISSED"))
         c = cost(os.path.join(work, tool + ".cost.txt"))
         start = meta.get("box_start_bin_x_m", 0.0)
-        keep = [k for k, v in enumerate(data["x_m"]) if v - start >= 0]  # the record's rest row at bin x 0 lies before the box
-        data = {c: [v[k] for k in keep] for c, v in data.items()}
-        x = [v - start for v in data["x_m"]]
         length = max(x)
-        lo, hi = 0.2 * length, 0.65 * length
-        column = "hp_cone_force_n" if tool == "hp" else "sweep_force_n"
-        f = data[column]
-        steady, end = mean(window(x, f, lo, hi)), mean(window(x, f, length * 2 / 3, length))
-        plots[tool] = (x, f)
+        plots[tool] = (x, data[FORCE[tool]])
         rows.append((f"{tool}: bed", f"{meta.get('spheres', 0):.0f} spheres, bulk density "
                      f"{meta.get('bulk_density_kg_per_m3', 0):.0f} kg/m^3 (away from the walls "
                      f"{meta.get('core_bulk_density_kg_per_m3', 0):.0f})", f"{PAPER['bulk_density']:.0f} kg/m^3 (within 5 %)",
@@ -137,6 +190,10 @@ def main():
                              f"then {(sz[-1] - sz[left]) * 1e3:+.1f} mm in z",
                              "forward and up, aside with the tip ~500 mm past it, left behind, falls back", ""))
                 plots["sensor"] = (sx, sy, sz, x)
+                rows.append(sensorRotation(data, x))
+                fused = os.path.join(work, "hp.fuse.txt")
+                if os.path.exists(fused):
+                    rows.append(fusedThroughTheChain(open(fused).read()))
         else:
             rows.append(("sweep: draught", f"steady {steady:.0f} N (x {lo:.2f}-{hi:.2f} m), last third {end:.0f} N "
                          f"({(end / steady - 1) * 100:+.0f} %)", "steady after the rise, then wall rise", ""))

@@ -189,12 +189,14 @@ BedReport measureBed(const Simulation& sim, const BedConfig& b) {
     const double rho = sim.materials().material(sim.sphereMaterials()[i]).density_kg_per_m3;
     mi[i] = c < 0 ? rho * 4.0 / 3.0 * kPi * r[i] * r[i] * r[i] : 0.0;
   }
-  for (int c = 0; c < clumps; ++c) {
-    // attribute the clump mass evenly to its elements
-    int ne = 0;
-    for (int i = 0; i < n; ++i) ne += sim.sphereClump()[i] == c;
-    for (int i = 0; i < n; ++i)
-      if (sim.sphereClump()[i] == c) mi[i] = sim.clumpMass(c) / ne;
+  // attribute each clump's mass evenly to its elements (one pass: a paper-scale clump bed
+  // holds about 1e5 clumps)
+  std::vector<int> elements(clumps, 0);
+  for (int c : sim.sphereClump())
+    if (c >= 0) ++elements[c];
+  for (int i = 0; i < n; ++i) {
+    const int c = sim.sphereClump()[i];
+    if (c >= 0) mi[i] = sim.clumpMass(c) / elements[c];
   }
   for (int i = 0; i < n; ++i) {
     mass += mi[i];
@@ -305,20 +307,24 @@ TrenchReport trenchAndPlace(const SceneConfig& sc, Simulation& sim, std::optiona
       if ((p - centers[k]).norm() < r + tpl.spheres()[k].radius_m) return true;
     return false;
   });
-  // soil clumps (particle_shape: paper_clump) in the trench or touching the sensor go too
-  for (int c = sim.clumpCount() - 1; c >= 0; --c) {
+  // soil clumps (particle_shape: paper_clump) in the trench or touching the sensor go too: marked
+  // in one pass over the elements, then removed from the last, so the marks keep their indices
+  std::vector<char> clump_hit(sim.clumpCount(), 0);
+  for (int c = 0; c < sim.clumpCount(); ++c) {
     const Eigen::Vector3d p = sim.clumpState(c).position;
-    bool hit = p.x() > x0 && p.x() < x1 && p.z() > zb;
-    for (int i = 0; i < sim.sphereCount() && !hit; ++i) {
-      if (sim.sphereClump()[i] != c) continue;
-      for (size_t k = 0; k < centers.size() && !hit; ++k)
-        hit = (sim.positions()[i] - centers[k]).norm() < sim.radii()[i] + tpl.spheres()[k].radius_m;
-    }
-    if (hit) {
+    clump_hit[c] = p.x() > x0 && p.x() < x1 && p.z() > zb;
+  }
+  for (int i = 0; i < sim.sphereCount(); ++i) {
+    const int c = sim.sphereClump()[i];
+    if (c < 0 || clump_hit[c]) continue;
+    for (size_t k = 0; k < centers.size() && !clump_hit[c]; ++k)
+      clump_hit[c] = (sim.positions()[i] - centers[k]).norm() < sim.radii()[i] + tpl.spheres()[k].radius_m;
+  }
+  for (int c = sim.clumpCount() - 1; c >= 0; --c)
+    if (clump_hit[c]) {
       sim.removeClump(c);
       ++rep.removed;
     }
-  }
   rep.clump = sim.addClump(tpl, sc.materials.index(s.material), T);
   const double share = tpl.unionVolume() * before.core_bulk_density_kg_per_m3 /
                        std::max(1.0, sc.materials.material(sc.materials.index(sc.bed.particle_material)).density_kg_per_m3) /

@@ -390,6 +390,7 @@ core::TruthRun TwinReplay::record() const {
   run.metadata["core_bulk_density_kg_per_m3"] = bed_.core_bulk_density_kg_per_m3;
   run.metadata["coordination_number"] = bed_.coordination_number;
   run.metadata["spheres"] = bed_.spheres;
+  run.metadata["bodies"] = bed_.bodies;  // free spheres + clumps (a clump bed: fewer bodies than spheres)
   run.metadata["time_step_s"] = sim_ ? sim_->timeStep() : 0.0;
   run.metadata["box_start_bin_x_m"] = config_.box_start_bin_x_m;
   // Every sphere integrated unless the scenario has an active region (then the mean over the run).
