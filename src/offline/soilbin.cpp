@@ -328,7 +328,7 @@ int printPlan(const soilbin_twin::compare::DiagnosisSetup& setup, const soilbin_
   const cmp::TwinRunner fixed = [&](const std::vector<cmp::EnabledEffect>& e, unsigned seed) {
     return cached(setup.withFixed(e), seed);
   };
-  std::printf("\n%-24s %-28s %12s %12s %12s %20s\n", "catalog effect", "parameter", "step", "lower", "upper",
+  std::printf("\n%-24s %-42s %12s %12s %12s %20s\n", "catalog effect", "parameter", "step", "lower", "upper",
               "detectable from");
   std::vector<cmp::CandidateScore> ranking;
   std::string why;
@@ -343,7 +343,7 @@ int printPlan(const soilbin_twin::compare::DiagnosisSetup& setup, const soilbin_
       if (r.effect == c.effect && r.parameter == c.parameter)
         detect = r.detectable ? soilbin_twin::core::formatNumber(r.detectable_amplitude)
                               : "not here (z " + soilbin_twin::core::formatNumber(std::round(10.0 * r.resolution_z) / 10.0) + ")";
-    std::printf("%-24s %-28s %12.4g %12.4g %12.4g %20s\n", c.effect.c_str(), c.parameter.c_str(), c.step, c.lower,
+    std::printf("%-24s %-42s %12.4g %12.4g %12.4g %20s\n", c.effect.c_str(), c.parameter.c_str(), c.step, c.lower,
                 c.upper, detect.c_str());
   }
   if (ranking.empty())
@@ -430,7 +430,8 @@ int diagnoseCommand(const std::string& config_path, const std::string& horizonta
     else
       std::snprintf(detect, sizeof(detect), "NOT detectable here (fingerprint %.1f sigma out of its runs' scatter)",
                     c.resolution_z);
-    std::printf("  %-24s score %8.1f  explains %5.1f %% alone, %5.1f %% jointly  %s%s%s\n", c.effect.c_str(), c.score,
+    std::printf("  %-24s score %8.1f  explains %5.1f %% alone, %5.1f %% jointly  %s%s%s\n",
+                soilbin_twin::compare::candidateName(c.effect, c.parameter).c_str(), c.score,
                 100.0 * c.fraction_alone, 100.0 * c.fraction_joint, detect, c.significant ? "  significant" : "",
                 c.ambiguous_with.empty() ? "" : "  (fingerprints alike)");
   }

@@ -262,7 +262,13 @@ AttributionResult attributeResidual(const ResidualVector& baseline, const std::v
     detectable[static_cast<std::size_t>(k)] =
         change >= std::max(cfg.min_fingerprint_chi2, 1e-300) && resolution_z[static_cast<std::size_t>(k)] > thr;
     if (!detectable[static_cast<std::size_t>(k)]) Sd.col(k).setZero();
+    // a base candidate is two-sided: its column enters the non-negative fit in the direction
+    // that moves the twin towards the measurement, and its amplitude comes back signed
+    if (isBaseCandidate(f.effect) && St.col(k).dot(rt) < 0.0) Sd.col(k) = -Sd.col(k);
   }
+  auto direction = [&](Eigen::Index k) {
+    return isBaseCandidate(fps[static_cast<std::size_t>(k)].effect) && St.col(k).dot(rt) < 0.0 ? -1 : 1;
+  };
   const Eigen::VectorXd a = K > 0 ? nnls(Sd, rt) : Eigen::VectorXd();
   const Eigen::VectorXd rem = K > 0 ? Eigen::VectorXd(rt - Sd * a) : rt;
   res.remainder_chi2 = rem.squaredNorm();
@@ -289,11 +295,12 @@ AttributionResult attributeResidual(const ResidualVector& baseline, const std::v
       c.fraction_alone = res.residual_chi2 > 0.0 ? c.score / res.residual_chi2 : 0.0;
     }
     c.confidence = std::erf(std::sqrt(c.score / 2.0));
-    c.helps = sr > 0.0;
+    c.direction = direction(k);
+    c.helps = c.direction * sr > 0.0;
     c.threshold = score_threshold;
     c.significant = c.detectable && c.helps && c.score > score_threshold;
-    c.amplitude = a[k];
-    c.fraction_joint = res.residual_chi2 > 0.0 ? a[k] * sr / res.residual_chi2 : 0.0;
+    c.amplitude = c.direction * a[k];
+    c.fraction_joint = res.residual_chi2 > 0.0 ? a[k] * c.direction * sr / res.residual_chi2 : 0.0;
     for (Eigen::Index j = 0; j < K; ++j) {
       if (j == k) continue;
       const double nj = St.col(j).norm(), nk = St.col(k).norm();
@@ -341,7 +348,7 @@ AttributionResult attributeResidual(const ResidualVector& baseline, const std::v
      << " components (z " << chi2ZScore(res.residual_chi2, res.dof) << ")";
   if (!res.ranking.empty() && res.verdict != Verdict::kNoMissingEffect) {
     const auto& top = res.ranking.front();
-    os << "; top candidate " << top.effect << " (score " << top.score << ", explains "
+    os << "; top candidate " << candidateName(top.effect, top.parameter) << " (score " << top.score << ", explains "
        << 100.0 * top.fraction_alone << " % alone, confidence " << top.confidence << ")";
     if (!top.ambiguous_with.empty()) {
       os << ", ambiguous with";
@@ -355,7 +362,7 @@ AttributionResult attributeResidual(const ResidualVector& baseline, const std::v
          << " %, worst " << res.unexplained.front().worst_component << ")";
   }
   for (const auto& c : res.ranking)
-    if (!c.detectable) res.not_detectable.push_back(c.effect);
+    if (!c.detectable) res.not_detectable.push_back(candidateName(c.effect, c.parameter));
   if (!res.not_detectable.empty()) os << ". " << notDetectableText(res);
   res.summary = os.str();
   return res;
@@ -376,7 +383,7 @@ std::vector<Metric> attributionMetrics(const AttributionResult& result) {
     const auto& c = result.ranking[i];
     std::string window = "rank_" + std::to_string(i + 1);
     if (!c.ambiguous_with.empty()) window += "_ambiguous";
-    out.push_back({"attribution/" + c.effect, c.score, c.amplitude, 100.0 * c.fraction_alone, "1", window});
+    out.push_back({"attribution/" + (isBaseCandidate(c.effect) ? c.effect + "/" + c.parameter : c.effect), c.score, c.amplitude, 100.0 * c.fraction_alone, "1", window});
   }
   for (const auto& u : result.unexplained)
     out.push_back({"unexplained/" + u.group, u.chi2, u.worst_sigma, 100.0 * u.share, "1", u.worst_component});

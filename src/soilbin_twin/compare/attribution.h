@@ -43,6 +43,20 @@ struct NoiseFloor {
   static NoiseFloor uniform(std::size_t size, double sigma);
 };
 
+/// The catalog's name for the base candidate (issue 15 item 6): not a physical effect but a
+/// change of one of the base parameters the paper calibrates (the soil–soil sliding and
+/// rolling friction, the cohesion energy density). Its parameter is the base parameter's
+/// name, its value the change added to the scene's value (0: the baseline), so it may be
+/// negative; the twin applies it to the scene's materials (twin/base_parameters.h). It is
+/// fingerprinted, screened, calibrated and compared like an effect, and always reported as
+/// a recalibration of the base model.
+inline constexpr const char* kBaseCandidate = "base";
+inline bool isBaseCandidate(const std::string& effect) { return effect == kBaseCandidate; }
+/// How a candidate is named to the user: the effect, or "base recalibration (<parameter>)".
+inline std::string candidateName(const std::string& effect, const std::string& parameter) {
+  return isBaseCandidate(effect) ? "base recalibration (" + parameter + ")" : effect;
+}
+
 /// A candidate effect's fingerprint: s = (d_on − d_off)/φ, the change of the resolved
 /// residual vector per unit of the effect's parameter φ, computed with common random
 /// numbers (same bed, same seed) so the difference is the effect and not the packing.
@@ -75,10 +89,15 @@ struct CandidateScore {
   double fraction_alone = 0.0;
   /// Its share in the joint NNLS fit: a_k s̃_kᵀr̃ / ‖r̃‖² (shares sum to the joint fraction).
   double fraction_joint = 0.0;
-  /// NNLS amplitude a_k ≥ 0: the parameter value that explains the residual [parameter unit].
+  /// NNLS amplitude a_k ≥ 0 (a base candidate's may be negative, its direction): the
+  /// parameter value that explains the residual [parameter unit].
   double amplitude = 0.0;
-  /// s̃_kᵀr̃ > 0: switching the effect on moves the twin towards the measurement.
+  /// s̃_kᵀr̃ > 0: switching the effect on moves the twin towards the measurement. A base
+  /// candidate (isBaseCandidate) is two-sided: it helps in either direction, `direction`.
   bool helps = false;
+  /// The sign of s̃_kᵀr̃: +1 when a positive parameter value moves the twin towards the
+  /// measurement, −1 when a negative one does (only a base candidate may go there).
+  int direction = 1;
   bool significant = false;  ///< S_k > threshold and helps
   double threshold = 0.0;    ///< score threshold used: t² (see attributeResidual)
   /// The fingerprint is resolved (resolution_z > significance_sigma) and the change of its

@@ -154,7 +154,13 @@ EffectCalibration calibrateEffect(const PassSignals& measured, const TwinRunner&
                                   const DiagnosisResult& diagnosis, const CompareConfig& config,
                                   const CalibratorConfig& calibrator, const std::string& log_path) {
   if (!twin) throw std::invalid_argument("calibrateEffect: no twin runner");
-  Calibrator cal({{candidate.parameter, candidate.lower, candidate.upper, candidate.step}}, calibrator);
+  // start at the fingerprint's step, or at minus it where a base candidate's score test found
+  // that a decrease moves the twin towards the measurement
+  double initial = candidate.step;
+  for (const auto& c : diagnosis.attribution.ranking)
+    if (c.effect == candidate.effect && c.parameter == candidate.parameter && c.direction < 0 && -candidate.step >= candidate.lower)
+      initial = -candidate.step;
+  Calibrator cal({{candidate.parameter, candidate.lower, candidate.upper, initial}}, calibrator);
   cal.setLogPath(log_path);
   EffectCalibration out;
   out.candidate = candidate;

@@ -18,7 +18,7 @@ using TwinRunner = std::function<PassSignals(const std::vector<EnabledEffect>& e
 
 /// One candidate of the effect catalog, probed through one parameter.
 struct CandidateEffect {
-  std::string effect;     ///< registry name
+  std::string effect;     ///< registry name, or kBaseCandidate
   std::string parameter;  ///< the parameter probed and calibrated
   double step = 0.0;      ///< small value used for the fingerprint [parameter unit]
   double lower = 0.0, upper = 1.0;  ///< calibration bounds [parameter unit]

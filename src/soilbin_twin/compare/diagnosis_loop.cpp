@@ -179,7 +179,10 @@ ModelVersion makeVersion(const std::string& id, const std::string& parent, const
   v.id = id;
   v.parent = parent;
   v.description = description;
-  v.effects = effects;
+  for (const auto& e : effects) {  // a base recalibration is not an effect: base_params hold its changes
+    if (!isBaseCandidate(e.name)) v.effects.push_back(e);
+    else v.base_params.insert(e.params.begin(), e.params.end());
+  }
   v.metrics = paper.metrics;
   for (const auto& m : resolved.metrics)
     if (std::isfinite(m.measured) && std::isfinite(m.simulated) && std::isfinite(m.error)) v.metrics.push_back(m);
@@ -262,9 +265,8 @@ LoopResult runDiagnosisLoop(const DiagnosisSetup& setup, const PassSignals& meas
   out.selection = selectModel(measured, memo_twin, out.diagnosis, setup.plan, cfg, setup.calibrator, setup.selection,
                               dir.string(), say);
   saveSelection(out.selection, (dir / "selection.yaml").string());
-  const SelectedModel* chosen = nullptr;
-  for (const auto& m : out.selection.models)
-    if (!m.effect.empty() && m.effect == out.selection.chosen) chosen = &m;
+  // the chosen model is the best one (several base candidates share the name kBaseCandidate)
+  const SelectedModel* chosen = out.selection.chosen.empty() ? nullptr : &out.selection.models.front();
   if (!chosen) {
     say("no effect added: " + out.selection.verdict);
   } else {
@@ -275,9 +277,12 @@ LoopResult runDiagnosisLoop(const DiagnosisSetup& setup, const PassSignals& meas
     const PassSignals best = memo_twin(chosen->effects, setup.plan.baseline_seed);
     out.paper.push_back(computePaperMetrics(measured, best, cfg));
     const auto resolved1 = resolveResiduals(measured, best, cfg);
-    const std::string desc = "+" + cand->effect + " calibrated: " + cand->parameter + " = " +
-                             core::formatNumber(chosen->value) + " (probability " +
-                             core::formatNumber(std::round(1000.0 * chosen->probability) / 10.0) + " %)";
+    const std::string probability =
+        " (probability " + core::formatNumber(std::round(1000.0 * chosen->probability) / 10.0) + " %)";
+    const std::string desc =
+        isBaseCandidate(cand->effect)
+            ? "base recalibrated, no effect added: " + cand->parameter + " changed by " + core::formatNumber(chosen->value) + probability
+            : "+" + cand->effect + " calibrated: " + cand->parameter + " = " + core::formatNumber(chosen->value) + probability;
     out.versions.push_back(makeVersion("v1", "v0", desc, chosen->effects, out.paper.back(), resolved1,
                                        chosen->evaluations));
     ledger.append(out.versions.back());

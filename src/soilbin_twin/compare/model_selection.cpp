@@ -93,6 +93,7 @@ SelectionResult selectModel(const PassSignals& measured, const TwinRunner& twin,
         const auto cal = calibrateEffect(measured, twin, c, plan, diagnosis, config, calibrator,
                                          log_dir.empty() ? ""
                                          : log_dir + "/calibration_log_" + c.effect +
+                                               (isBaseCandidate(c.effect) ? "_" + c.parameter : "") +
                                                // another bed count is another objective: never resume its log
                                                (seeds.size() > 1 ? "_beds" + std::to_string(seeds.size()) : "") + ".yaml");
         m.calibration = cal.calibration;
@@ -215,10 +216,10 @@ SelectionResult selectModel(const PassSignals& measured, const TwinRunner& twin,
     }
     v << ".";
   } else if (!out.effect_beats_baseline) {
-    v << best.effect << " is best but its odds against the baseline, " << oddsText(odds_vs_base) << ", are below "
+    v << best.name() << " is best but its odds against the baseline, " << oddsText(odds_vs_base) << ", are below "
       << oddsText(selection.min_odds) << ": nothing added.";
   } else if (out.ambiguous) {
-    v << "Ambiguous: " << best.effect << " and " << second->effect << " fit alike (odds " << oddsText(odds_vs_second)
+    v << "Ambiguous: " << best.name() << " and " << second->name() << " fit alike (odds " << oddsText(odds_vs_second)
       << " < " << oddsText(selection.ambiguity_odds) << "); they differ most in ";
     for (std::size_t i = 0; i < out.differences.size() && i < 3; ++i) {
       char b[96];
@@ -226,11 +227,16 @@ SelectionResult selectModel(const PassSignals& measured, const TwinRunner& twin,
                     out.differences[i].sigma);
       v << b;
     }
-    v << (selection.add_when_ambiguous ? ". Added " + best.effect + " as asked (add_when_ambiguous)."
+    v << (selection.add_when_ambiguous ? ". Added " + best.name() + " as asked (add_when_ambiguous)."
                                        : ". Nothing added (set selection.add_when_ambiguous to add the best).");
+  } else if (isBaseCandidate(best.effect)) {
+    v << "No missing physical effect found: the base model is off. Changing the base parameter " << best.parameter
+      << " by " << core::formatNumber(best.value) << " fits better than the baseline (odds " << oddsText(odds_vs_base)
+      << (second && !second->effect.empty() ? ", " + oddsText(odds_vs_second) + " against " + second->name() : "")
+      << ") and better than every catalog effect tested: recalibrate the base model (v1), do not add an effect.";
   } else {
     v << best.effect << " is added: odds " << oddsText(odds_vs_base) << " against the baseline"
-      << (second && !second->effect.empty() ? ", " + oddsText(odds_vs_second) + " against " + second->effect : "")
+      << (second && !second->effect.empty() ? ", " + oddsText(odds_vs_second) + " against " + second->name() : "")
       << ".";
   }
   if (!att.not_detectable.empty()) v << " " << notDetectableText(att) << ".";

@@ -59,7 +59,9 @@ struct SelectedModel {
   ResidualVector residual;     ///< d after calibration (valid: the components compared)
   std::vector<EnabledEffect> effects;  ///< the model's effects (plan.enabled + this one)
   CalibrationResult calibration;
-  std::string name() const { return effect.empty() ? "baseline" : effect; }
+  /// "baseline", the effect's name, or "base recalibration (<parameter>)" for the base
+  /// candidate (isBaseCandidate): never named as a physical effect.
+  std::string name() const { return effect.empty() ? "baseline" : candidateName(effect, parameter); }
 };
 
 /// A component where the two best models differ most (whitened by the noise floor).
@@ -78,14 +80,15 @@ struct SelectionResult {
   /// The best two models are within ambiguity_odds of each other.
   bool ambiguous = false;
   std::vector<ModelDifference> differences;  ///< best vs second, largest first (at most 5)
-  std::string chosen;                 ///< effect to add; "" = none
+  std::string chosen;                 ///< effect to add, or kBaseCandidate (recalibrate the base); "" = none
   std::string verdict;                ///< one readable paragraph
 };
 
 /// Calibrates the screened candidates of `diagnosis` (their score-test ranking) and compares
 /// them with the baseline as above. `twin` and `diagnosis` as in calibrateEffect(); the log of
 /// candidate k goes to `log_dir`/calibration_log_<effect>.yaml, or
-/// calibration_log_<effect>_beds<n>.yaml with plan.calibration_beds n > 1 ("" = none).
+/// calibration_log_<effect>_beds<n>.yaml with plan.calibration_beds n > 1 ("" = none); a base
+/// candidate's is calibration_log_base_<parameter>[_beds<n>].yaml.
 SelectionResult selectModel(const PassSignals& measured, const TwinRunner& twin, const DiagnosisResult& diagnosis,
                             const DiagnosisPlan& plan, const CompareConfig& config, const CalibratorConfig& calibrator,
                             const SelectionConfig& selection, const std::string& log_dir = "",

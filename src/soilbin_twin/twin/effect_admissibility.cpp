@@ -9,6 +9,7 @@
 
 #include "soilbin_twin/core/yaml_config.h"
 #include "soilbin_twin/dem/bed_builder.h"
+#include "soilbin_twin/twin/base_parameters.h"
 
 namespace soilbin_twin::twin {
 namespace {
@@ -72,6 +73,20 @@ std::vector<AdmissibleRange> admissibleRanges(const compare::DiagnosisSetup& set
   for (const auto& entry : setup.catalog) {
     const auto& c = entry.candidate;
     AdmissibleRange r{c.effect, c.parameter, c.lower, c.upper, c.upper, ""};
+    if (compare::isBaseCandidate(c.effect)) {  // a change of a base parameter: it must keep the value >= 0
+      for (const auto& [name, scene] : all) {
+        const double value = baseParameterValue(scene, c.parameter);
+        if (value + c.lower < 0.0)
+          throw std::invalid_argument(setup.source + ": catalog base candidate " + c.parameter + ": its lower change " +
+                                      core::formatNumber(c.lower) + " takes scene " + name + "'s value " +
+                                      core::formatNumber(value) + " (" + scene.source + ") below 0; the least allowed is " +
+                                      core::formatNumber(-value));
+        r.limit += (r.limit.empty() ? "" : ", ") + std::string("scene ") + name + " value " + core::formatNumber(value);
+      }
+      r.limit = "base parameter, changes added to the scenes' values (" + r.limit + ")";
+      out.push_back(r);
+      continue;
+    }
     for (const auto& [name, scene] : all) {
       const auto sites = contactSites(scene);
       const auto limits = stabilityLimits(scene);

@@ -13,6 +13,7 @@
 #include "soilbin_twin/core/yaml_config.h"
 #include "soilbin_twin/dem/bed_builder.h"
 #include "soilbin_twin/dem/scene_config.h"
+#include "soilbin_twin/twin/base_parameters.h"
 
 namespace soilbin_twin::twin {
 namespace fs = std::filesystem;
@@ -123,6 +124,15 @@ core::TruthRun replayPassSet(const PassSetConfig& set, const core::PassRecord* h
 compare::DiagnosisSetup::EffectCheck effectRegistryCheck() {
   return [](const std::string& effect, const std::map<std::string, double>& params,
             compare::DiagnosisSetup::EffectRefusal& refusal) {
+    if (compare::isBaseCandidate(effect)) {  // its parameter names a base parameter; its range is checked on the scenes
+      for (const auto& [name, value] : params) {
+        refusal.key = name;
+        refusal.key_unknown = true;
+        checkBaseParameterName(name);  // throws, naming the allowed ones
+      }
+      refusal = {};
+      return;
+    }
     try {
       dem::parseEffectSpec(effect, params);
     } catch (const dem::EffectSpecError& e) {
@@ -142,7 +152,10 @@ compare::TwinRunner demTwinRunner(const PassSetConfig& set, const core::PassReco
   return [=](const std::vector<compare::EnabledEffect>& effects, unsigned seed) {
     TwinModel model;
     model.bed_seed = seed;
-    for (const auto& e : effects) model.effects.push_back(dem::parseEffectSpec(e.name, e.params));
+    for (const auto& e : effects) {
+      if (compare::isBaseCandidate(e.name)) model.base_changes.insert(e.params.begin(), e.params.end());
+      else model.effects.push_back(dem::parseEffectSpec(e.name, e.params));
+    }
     const auto t0 = std::chrono::steady_clock::now();
     const auto run = replayPassSet(set, horizontal, vertical, model);
     if (progress) {

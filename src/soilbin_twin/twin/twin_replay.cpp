@@ -16,6 +16,7 @@
 #include "soilbin_twin/dem/effects/registry.h"
 #include "soilbin_twin/dem/motion_profile.h"
 #include "soilbin_twin/dem/triangle_mesh.h"
+#include "soilbin_twin/twin/base_parameters.h"
 
 namespace soilbin_twin::twin {
 namespace {
@@ -34,24 +35,29 @@ bool toolInPass(const std::string& scenario_tool, const std::string& pass_tool) 
 /// The settled bed of the scene's base model, then (when any effect is on, or the replay has
 /// its own time step) the same bed in an engine with the effects and that step: the
 /// checkpoint of the base model loaded into it.
+/// The scene's bed (deposited with the scene's materials, without effects), loaded into an
+/// engine with the scene's effects and `replay_materials` (the scene's with a base
+/// candidate's changes: base_parameters.h; nullptr: the scene's own).
 std::unique_ptr<dem::Simulation> loadBed(const dem::SceneConfig& scene, const std::string& cache_dir,
-                                         dem::BedReport* report, double replay_time_step_s) {
+                                         dem::BedReport* report, double replay_time_step_s,
+                                         const dem::MaterialTable* replay_materials) {
   dem::SceneConfig base = scene;
   base.effects.clear();
   auto sim = dem::loadOrDepositBed(base, cache_dir, report);
-  if (scene.effects.empty() && replay_time_step_s <= 0) return sim;
+  if (scene.effects.empty() && replay_time_step_s <= 0 && !replay_materials) return sim;
   dem::SimulationConfig engine = sim->config();
   if (replay_time_step_s > 0) engine.time_step_s = replay_time_step_s;
   sim.reset();
-  auto with = std::make_unique<dem::Simulation>(scene.materials, engine, scene.makeEffects());
+  auto with = std::make_unique<dem::Simulation>(replay_materials ? *replay_materials : scene.materials, engine,
+                                                scene.makeEffects());
   with->loadCheckpoint(dem::bedCachePath(base, cache_dir), dem::bedConfigKey(base));
   return with;
 }
 
 /// The bed with the sensor trenched and placed by the scene's base model, cached next to the
 /// bed (`trench_<key>.ckpt` + `.yaml` with the report), keyed by the bed's configuration and
-/// the sensor section; then loaded into an engine with the scene's effects. The effects act
-/// from here on: the replay's first centimetres (the ramp window) let the bed adjust.
+/// the sensor section; then loaded into an engine with the scene's effects (and
+/// `replay_materials`, as in loadBed()). The effects and a changed base act from here on: the replay's first centimetres (the ramp window) let the bed adjust.
 struct TrenchedBed {
   std::unique_ptr<dem::Simulation> sim;
   dem::BedReport after;
@@ -85,7 +91,8 @@ uint64_t fnv1a(const std::string& text) {
   return h;
 }
 
-TrenchedBed loadTrenchedBed(const dem::SceneConfig& scene, const std::string& cache_dir, double replay_time_step_s) {
+TrenchedBed loadTrenchedBed(const dem::SceneConfig& scene, const std::string& cache_dir, double replay_time_step_s,
+                            const dem::MaterialTable* replay_materials) {
   dem::SceneConfig base = scene;
   base.effects.clear();
   std::ostringstream text;
@@ -135,7 +142,8 @@ TrenchedBed loadTrenchedBed(const dem::SceneConfig& scene, const std::string& ca
   m.finish();
   bed.reset();
   if (replay_time_step_s > 0) engine.time_step_s = replay_time_step_s;  // the trench is dug at the bed's step
-  out.sim = std::make_unique<dem::Simulation>(scene.materials, engine, scene.makeEffects());
+  out.sim = std::make_unique<dem::Simulation>(replay_materials ? *replay_materials : scene.materials, engine,
+                                              scene.makeEffects());
   out.sim->loadCheckpoint(ckpt, key);
   return out;
 }
@@ -184,6 +192,11 @@ TwinReplay::TwinReplay(TwinConfig config, core::PassRecord measured, dem::SceneC
     : config_(std::move(config)), model_(std::move(model)), measured_(std::move(measured)), scene_(std::move(scene)) {
   if (model_.bed_seed) scene_.bed.seed = *model_.bed_seed;
   if (model_.threads) scene_.simulation.threads = *model_.threads;
+  if (!model_.base_changes.empty()) {  // the bed stays the scene's; the replay runs with the changed base
+    dem::SceneConfig changed = scene_;
+    applyBaseChanges(changed, model_.base_changes);
+    replay_materials_ = changed.materials;
+  }
   scene_.effects.insert(scene_.effects.end(), model_.effects.begin(), model_.effects.end());
   const auto [start, end] = measured_.passBounds();
   if (!toolInPass(config_.tool, start.tool))
@@ -261,12 +274,14 @@ void TwinReplay::prepare() {
   if (config_.tool == "hp" && config_.place_sensor) {
     if (!scene_.sensor.enabled)
       throw std::runtime_error(config_.scene_file + ": the HP scenario places the sensor, but the scene has no sensor section");
-    auto trenched = loadTrenchedBed(scene_, config_.bed_cache_dir, config_.replay_time_step_s);
+    auto trenched = loadTrenchedBed(scene_, config_.bed_cache_dir, config_.replay_time_step_s,
+                                    replay_materials_ ? &*replay_materials_ : nullptr);
     sim_ = std::move(trenched.sim);
     sensor_clump_ = trenched.clump;
     bed_ = trenched.after;
   } else {
-    sim_ = loadBed(scene_, config_.bed_cache_dir, &bed_, config_.replay_time_step_s);
+    sim_ = loadBed(scene_, config_.bed_cache_dir, &bed_, config_.replay_time_step_s,
+                   replay_materials_ ? &*replay_materials_ : nullptr);
   }
   const double surface = bed_.surface_height_m;
   if (config_.tool == "vp") {

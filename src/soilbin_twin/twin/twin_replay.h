@@ -5,6 +5,7 @@
 
 #include <functional>
 #include <memory>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -44,6 +45,11 @@ std::string describe(const TwinProgress& p);
 /// scene's own effects and these are all active from the trench-and-place step on.
 struct TwinModel {
   std::vector<dem::EffectSpec> effects;
+  /// Changes of base parameters (base_parameters.h), added to the scene's values: the
+  /// diagnosis' base candidate. They act in the replay: the bed is deposited, trenched and
+  /// cached with the scene's own materials, as the effects are (the paper deposited once per
+  /// particle shape and density and changed the friction and energy density for the passes).
+  std::map<std::string, double> base_changes;
   std::optional<uint64_t> bed_seed;
   std::optional<int> threads;  ///< OpenMP threads of the replay (default: the scene's)
 };
@@ -105,6 +111,8 @@ class TwinReplay {
   double sim_t_end_ = 0.0;  // vp: simulation time at which the last push is retracted
   core::PassRecord measured_;
   dem::SceneConfig scene_;
+  /// The scene's materials with the model's base changes (unset: none); the bed is the scene's.
+  std::optional<dem::MaterialTable> replay_materials_;
   std::unique_ptr<dem::Simulation> sim_;
   dem::BedReport bed_;
   std::vector<int> tool_meshes_;

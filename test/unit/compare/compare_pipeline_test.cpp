@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <map>
 #include <random>
 
@@ -16,6 +17,7 @@
 #include "soilbin_twin/compare/calibrator.h"
 #include "soilbin_twin/compare/comparison_record.h"
 #include "soilbin_twin/compare/diagnosis.h"
+#include "soilbin_twin/compare/diagnosis_loop.h"
 #include "soilbin_twin/compare/model_ledger.h"
 #include "soilbin_twin/compare/model_selection.h"
 #include "soilbin_twin/compare/paper_metrics.h"
@@ -34,37 +36,39 @@ const char* kEffects[] = {"depth_compaction", "soil_tool_adhesion", "capillary_c
 /// z = 0.25 m grow by 1 + 0.25 φ_d); soil_tool_adhesion φ_a: draught × (1 + 0.5 φ_a), HP
 /// shaft × (1 + 0.05 φ_a); capillary_cohesion φ_c: VP + φ_c·1.5e5 Pa, HP and sweep
 /// × (1 + 0.4 φ_c), sensor travel × (1 + 0.3 φ_c); rate_damping φ_r: ramp overshoot
-/// × (1 + φ_r (0.5 − x)/0.5) for x < 0.5 m. Seed: the bed — a packing factor N(1, 1 %) on
+/// × (1 + φ_r (0.5 − x)/0.5) for x < 0.5 m; the base candidate (kBaseCandidate, a change
+/// φ_b of a base parameter, may be negative): HP × (1 + φ_b), sweep × (1 + 0.6 φ_b), VP
+/// × (1 + 0.8 φ_b), sensor travel × (1 − 0.5 φ_b). Seed: the bed — a packing factor N(1, 1 %) on
 /// all forces, sensor travel N(1, 2 %), 3 % white noise per force sample.
 PassSignals toyTwin(const std::map<std::string, double>& phi, unsigned seed) {
   auto p = [&](const char* k) { return phi.count(k) ? phi.at(k) : 0.0; };
   soilbin_twin::core::AnalyticTruthSpec spec;
   spec.row_spacing_m = 0.01;
   const double pd = p("depth_compaction"), pa = p("soil_tool_adhesion"), pc = p("capillary_cohesion"),
-               pr = p("rate_damping");
+               pr = p("rate_damping"), pb = p(kBaseCandidate);
   std::mt19937 rng(seed);
   std::normal_distribution<double> n01(0.0, 1.0);
   const double g = 1.0 + 0.01 * n01(rng), travel = 1.0 + 0.02 * n01(rng);
-  spec.sensor_travel_m *= travel * (1.0 + 0.3 * pc);
+  spec.sensor_travel_m *= travel * (1.0 + 0.3 * pc) * (1.0 - 0.5 * pb);
   auto s = PassSignals::fromTruthRun(soilbin_twin::core::makeAnalyticTruthRun(spec), kCfg.hp_cone_area_m2,
                                      kCfg.vp_cone_area_m2);
   auto ramp = [&](double x) { return x < 0.5 ? 1.0 + pr * (0.5 - x) / 0.5 : 1.0; };
   for (std::size_t i = 0; i < s.hp_x_m.size(); ++i)
-    s.hp_cpr_pa[i] *= g * (1.0 + 0.25 * pd) * (1.0 + 0.4 * pc) * (1.0 + 0.05 * pa) * ramp(s.hp_x_m[i]) *
+    s.hp_cpr_pa[i] *= g * (1.0 + 0.25 * pd) * (1.0 + 0.4 * pc) * (1.0 + 0.05 * pa) * (1.0 + pb) * ramp(s.hp_x_m[i]) *
                       (1.0 + 0.03 * n01(rng));
   for (std::size_t i = 0; i < s.sweep_x_m.size(); ++i)
-    s.sweep_force_n[i] *= g * (1.0 + 0.25 * pd) * (1.0 + 0.4 * pc) * (1.0 + 0.5 * pa) * ramp(s.sweep_x_m[i]) *
-                          (1.0 + 0.03 * n01(rng));
+    s.sweep_force_n[i] *= g * (1.0 + 0.25 * pd) * (1.0 + 0.4 * pc) * (1.0 + 0.5 * pa) * (1.0 + 0.6 * pb) *
+                          ramp(s.sweep_x_m[i]) * (1.0 + 0.03 * n01(rng));
   for (auto& c : s.vp)
     for (std::size_t i = 0; i < c.depth_m.size(); ++i)
-      c.cpr_pa[i] = c.cpr_pa[i] * g * (1.0 + pd * c.depth_m[i]) * (1.0 + 0.03 * n01(rng)) + pc * 1.5e5;
+      c.cpr_pa[i] = c.cpr_pa[i] * g * (1.0 + pd * c.depth_m[i]) * (1.0 + 0.8 * pb) * (1.0 + 0.03 * n01(rng)) + pc * 1.5e5;
   return s;
 }
 
 /// The toy twin behind the library's TwinRunner interface (one parameter per effect).
 PassSignals runToy(const std::vector<EnabledEffect>& effects, unsigned seed) {
   std::map<std::string, double> phi;
-  for (const auto& e : effects) phi[e.name] = e.params.at("phi");
+  for (const auto& e : effects) phi[e.name] = isBaseCandidate(e.name) ? e.params.at("strength_change") : e.params.at("phi");
   return toyTwin(phi, seed);
 }
 
@@ -304,4 +308,69 @@ TEST(ModelSelection, AReplicateBedThatFailedIsNoBedOfTheFingerprintsOrTheCalibra
   const auto cal = calibrateEffect(measured, bed2_fails, p.candidates[1], p, d, kCfg, selectionCalibrator());
   EXPECT_EQ(cal.calibration.failed, 0) << "a calibration evaluation ran on the failed bed";
   EXPECT_NEAR(cal.calibration.best_x[0], 0.6, 0.06);
+}
+
+namespace {
+
+/// The plan with the base candidate: a change of the toy's base strength in [−0.6, 0.6].
+DiagnosisPlan planWithBase() {
+  DiagnosisPlan p = plan();
+  p.candidates.push_back({kBaseCandidate, "strength_change", 0.1, -0.6, 0.6});
+  return p;
+}
+
+}  // namespace
+
+TEST(ModelSelection, AChangedBaseParameterIsFoundAsTheBaseCandidateNeverAsAnEffect) {
+  // The truth is the baseline with a weaker base (−0.3), which no catalog effect can make:
+  // the base candidate is screened in the direction that helps (negative), calibrated to the
+  // change, and the verdict names a recalibration of the base model, not a missing effect.
+  const auto measured = toyTwin({{kBaseCandidate, -0.3}}, 96);
+  DiagnosisSetup setup;
+  setup.source = "toy";
+  setup.compare = kCfg;
+  setup.plan = planWithBase();
+  for (const auto& c : setup.plan.candidates) setup.catalog.push_back({c, {}});
+  setup.calibrator = selectionCalibrator();
+  const std::string dir = "/tmp/soilbin_compare_test_base_loop";
+  std::filesystem::remove_all(dir);
+  const auto loop = runDiagnosisLoop(setup, measured, runToy, dir);
+  const auto& d = loop.diagnosis;
+  const auto& top = d.attribution.ranking.front();
+  ASSERT_EQ(top.effect, kBaseCandidate) << d.attribution.summary;
+  EXPECT_EQ(top.direction, -1);
+  EXPECT_TRUE(top.helps);
+  EXPECT_TRUE(top.significant) << d.attribution.summary;
+  EXPECT_LT(top.amplitude, 0.0);
+  for (const auto& c : d.attribution.ranking)
+    if (!isBaseCandidate(c.effect)) { EXPECT_EQ(c.direction, 1) << c.effect << ": an effect is one-sided"; }
+  const auto& r = loop.selection;
+  EXPECT_EQ(r.chosen, kBaseCandidate) << r.verdict;
+  EXPECT_NEAR(r.models.front().value, -0.3, 0.03) << r.verdict;
+  EXPECT_EQ(r.models.front().name(), "base recalibration (strength_change)");
+  EXPECT_NE(r.verdict.find("No missing physical effect found"), std::string::npos) << r.verdict;
+  EXPECT_EQ(r.verdict.find(" is added"), std::string::npos) << r.verdict;
+  // v1 is the base model recalibrated: its change is a base parameter, not an effect, in the
+  // loop's result and in the ledger it writes
+  ASSERT_EQ(loop.versions.size(), 2u);
+  for (const auto& v : {loop.versions[1], ModelLedger::open(dir + "/ledger.yaml").versions().at(1)}) {
+    EXPECT_TRUE(v.effects.empty());
+    EXPECT_NEAR(v.base_params.at("strength_change"), -0.3, 0.03);
+    EXPECT_EQ(v.description.rfind("base recalibrated, no effect added", 0), 0u) << v.description;
+  }
+  EXPECT_LT(loop.paper.back().average_deviation_pct, 0.5 * loop.paper.front().average_deviation_pct);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(ModelSelection, TheBaseCandidateTakesNeitherAHiddenEffectNorAControl) {
+  const DiagnosisPlan p = planWithBase();
+  SelectionConfig sel;
+  sel.top_k = 5;
+  const auto with_effect = toyTwin({{"soil_tool_adhesion", 0.6}}, 95);
+  const auto d = diagnose(with_effect, runToy, p, kCfg);
+  const auto r = selectModel(with_effect, runToy, d, p, kCfg, selectionCalibrator(), sel);
+  EXPECT_EQ(r.chosen, "soil_tool_adhesion") << r.verdict;
+  const auto control = toyTwin({}, 94);
+  const auto dc = diagnose(control, runToy, p, kCfg);
+  EXPECT_EQ(selectModel(control, runToy, dc, p, kCfg, selectionCalibrator(), sel).chosen, "") << "a control";
 }

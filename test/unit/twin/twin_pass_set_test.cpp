@@ -9,6 +9,7 @@
 
 #include "soilbin_twin/core/yaml_config.h"
 #include "soilbin_twin/dem/scene_config.h"
+#include "soilbin_twin/twin/base_parameters.h"
 #include "soilbin_twin/twin/effect_admissibility.h"
 #include "soilbin_twin/twin/pass_set.h"
 #include "twin_test_passes.h"
@@ -93,16 +94,24 @@ TEST(EffectSpec, DefaultsFilledAndBadInputNamed) {
 }
 
 
+/// A diagnosis config of the tiny pass set with one catalog entry, in the temporary folder.
+std::string writeTinyDiagnosis(const std::string& name, const std::string& entry) {
+  const std::string data = std::string(SOILBIN_SOURCE_DIR) + "/test/data/twin/tiny/";
+  return writeTemp(name, "diagnosis:\n  compare_file: " + data + "compare_tiny.yaml\n  pass_set_file: " + data +
+                             "pass_set_tiny.yaml\n  baseline_seed: 1\n  replicate_seeds: [2, 3, 4, 5, 6, 7]\n"
+                             "  catalog:\n    - " + entry + "\n");
+}
+
+compare::DiagnosisSetup loadChecked(const std::string& path) {
+  return compare::DiagnosisSetup::loadFile(path, effectRegistryCheck());
+}
+
 // A diagnosis config is checked against the effect registry when it loads: the file, the
 // catalog entry's key and the refused value are named before any DEM run.
 TEST(DiagnosisConfig, CatalogCheckedAgainstTheEffectRegistryAtLoad) {
   const std::string data = std::string(SOILBIN_SOURCE_DIR) + "/test/data/twin/tiny/";
-  auto write = [&](const std::string& name, const std::string& entry) {
-    return writeTemp(name, "diagnosis:\n  compare_file: " + data + "compare_tiny.yaml\n  pass_set_file: " + data +
-                               "pass_set_tiny.yaml\n  baseline_seed: 1\n  replicate_seeds: [2, 3, 4, 5, 6, 7]\n"
-                               "  catalog:\n    - " + entry + "\n");
-  };
-  auto load = [](const std::string& p) { return compare::DiagnosisSetup::loadFile(p, effectRegistryCheck()); };
+  const auto& write = writeTinyDiagnosis;
+  const auto& load = loadChecked;
   EXPECT_NO_THROW(load(data + "diagnosis_tiny.yaml"));
   EXPECT_NO_THROW(load(kConfig + "../diagnosis/demo.yaml"));
   const auto good = write("diag_good.yaml", "{effect: capillary_cohesion, parameter: surface_tension_n_per_m, step: 50, lower: 0, upper: 400}");
@@ -189,6 +198,67 @@ TEST(EffectAdmissibility, UnstableValuesAreFoundBeforeAnyRun) {
       EXPECT_LT(c.upper, 4e7);
     }
   }
+}
+
+// The base candidate (issue 15 item 6): its parameter names a base parameter of the soil–soil
+// pair, its value is a change of the scene's; the catalog check knows the names, the ranges
+// are checked on the pass set's scenes, and the twin applies the change to the bed too.
+TEST(BaseCandidate, ChangesTheSoilPairAndIsCheckedByNameAndRange) {
+  const auto set = PassSetConfig::loadFile(kConfig + "pass_set_small.yaml");
+  dem::SceneConfig scene = dem::loadSceneConfig(set.hp->scene_file);
+  const double rolling = baseParameterValue(scene, "rolling_friction_soil_soil");
+  applyBaseChanges(scene, {{"rolling_friction_soil_soil", 0.15}, {"static_friction_soil_soil", -0.04}});
+  const int soil = scene.materials.index(scene.bed.particle_material);
+  EXPECT_DOUBLE_EQ(scene.materials.pair(soil, soil).rolling_friction, rolling + 0.15);
+  const auto below = messageOf([&] { applyBaseChanges(scene, {{"rolling_friction_soil_soil", -5.0}}); });
+  EXPECT_NE(below.find("rolling_friction_soil_soil"), std::string::npos) << below;
+  EXPECT_NE(below.find("outside [0, inf)"), std::string::npos) << below;
+  const auto unknown = messageOf([&] { applyBaseChanges(scene, {{"restitution_soil_soil", 0.1}}); });
+  EXPECT_NE(unknown.find("restitution_soil_soil"), std::string::npos) << unknown;
+  EXPECT_NE(unknown.find("cohesion_energy_density_soil_soil_j_per_m3"), std::string::npos) << unknown;  // the allowed ones
+  const auto& write = writeTinyDiagnosis;
+  const auto& load = loadChecked;
+  // the catalog: a known name loads; an unknown one is refused at load, naming the key
+  auto setup = load(write("diag_base.yaml", "{effect: base, parameter: rolling_friction_soil_soil, step: 0.05, lower: -0.1, upper: 0.6}"));
+  ASSERT_EQ(setup.plan.candidates.size(), 1u);
+  const auto ranges = admissibleRanges(setup, PassSetConfig::loadFile(setup.pass_set_file));
+  ASSERT_EQ(ranges.size(), 1u);
+  EXPECT_FALSE(ranges[0].narrowed()) << ranges[0].limit;
+  const auto name = messageOf([&] { load(write("diag_base_name.yaml", "{effect: base, parameter: rolling_friction, step: 0.05, lower: -0.1, upper: 0.6}")); });
+  EXPECT_NE(name.find("catalog[0].parameter"), std::string::npos) << name;
+  EXPECT_NE(name.find("rolling_friction_soil_soil"), std::string::npos) << name;
+  // a lower change below the scene's value is refused before any run, with the least allowed
+  auto low = load(write("diag_base_low.yaml", "{effect: base, parameter: rolling_friction_soil_soil, step: 0.05, lower: -3, upper: 0.6}"));
+  const auto refused = messageOf([&] { admissibleRanges(low, PassSetConfig::loadFile(low.pass_set_file)); });
+  EXPECT_NE(refused.find("lower change -3"), std::string::npos) << refused;
+  EXPECT_NE(refused.find("least allowed"), std::string::npos) << refused;
+}
+
+// A base change acts in the replay on the scene's own bed, as an effect does: the same cached
+// bed (its report unchanged), and a tiny sweep pass drawn harder through it with a higher
+// soil-soil sliding friction (0.49 + 0.5: 883 -> 2778 N when written) and more easily with almost
+// no rolling friction (0.39 - 0.35: 107 N).
+TEST(BaseCandidate, ActsInTheReplayOnTheScenesOwnBed) {
+  const std::string data = std::string(SOILBIN_SOURCE_DIR) + "/test/data/twin/tiny/";
+  const auto sweep = TwinConfig::loadFile(data + "tiny_sweep.yaml");
+  const auto pass = test::horizontalPass("hp_sweep", 1.45);
+  TwinModel model;
+  model.bed_seed = 1201;
+  model.threads = 1;
+  auto draught = [&](const std::map<std::string, double>& changes, core::TruthRun* run = nullptr) {
+    model.base_changes = changes;
+    const auto r = replayPass(sweep, pass, {}, 5.0, model);
+    if (run) *run = r;
+    double s = 0.0;
+    for (double v : r.column("sweep_force_n")) s += v;
+    return s / static_cast<double>(r.column("sweep_force_n").size());
+  };
+  core::TruthRun base_run, changed_run;
+  const double base = draught({}, &base_run);
+  EXPECT_GT(draught({{"static_friction_soil_soil", 0.5}}, &changed_run), 1.5 * base) << base << " N without a change";
+  EXPECT_EQ(changed_run.metadata.at("bulk_density_kg_per_m3"), base_run.metadata.at("bulk_density_kg_per_m3"));
+  EXPECT_EQ(changed_run.metadata.at("spheres"), base_run.metadata.at("spheres"));
+  EXPECT_LT(draught({{"rolling_friction_soil_soil", -0.35}}), 0.5 * base) << base << " N without a change";
 }
 
 TEST(VpScenario, PassesWithoutUsablePointsAreRefused) {
