@@ -20,6 +20,8 @@
 // tine, from BEHIND m behind its back face to AHEAD m ahead of its front face, over the
 // full width and height; --wake-margin M (default 0.005) and --refreeze MPS (default 0)
 // set its margin and re-freeze speed. The run prints the mean active sphere count.
+// --simd-pairs 0: the scalar pair loop instead of the SIMD pair kernel (SimulationConfig::
+// simd_pair_kernel; the same state hash, slower).
 #include <omp.h>
 
 #include <chrono>
@@ -40,6 +42,7 @@ int main(int argc, char** argv) {
   std::vector<EffectSpec> effects;
   double zsurf_arg = 0.32, dt_arg = 0.0, depth = 0.15, region_behind = -1.0, region_ahead = -1.0, wake_margin = 0.005, refreeze = 0.0;
   int threads = 0, count = 0;
+  bool simd_pairs = true;
   long steps = 2000;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i], v = argv[i + 1];
@@ -62,6 +65,7 @@ int main(int argc, char** argv) {
       }
     } else if (a == "--wake-margin") wake_margin = std::atof(v.c_str());
     else if (a == "--refreeze") refreeze = std::atof(v.c_str());
+    else if (a == "--simd-pairs") simd_pairs = std::atoi(v.c_str()) != 0;
     else { std::fprintf(stderr, "unknown option %s\n", a.c_str()); return 2; }
   }
   try {
@@ -75,15 +79,18 @@ int main(int argc, char** argv) {
     std::unique_ptr<Simulation> sim;
     if (xyzr.empty()) {
       sim = loadOrDepositBed(sc, cache, &rep);
-      if (!effects.empty()) {  // the same bed, continued with the effects on
+      if (!effects.empty() || !simd_pairs) {  // the same bed, continued with the effects on (or the scalar pair loop)
         SceneConfig with = sc;
         with.effects = effects;
-        auto e = std::make_unique<Simulation>(sc.materials, sim->config(), with.makeEffects());
+        SimulationConfig cfg = sim->config();
+        cfg.simd_pair_kernel = simd_pairs;
+        auto e = std::make_unique<Simulation>(sc.materials, cfg, with.makeEffects());
         e->loadCheckpoint(bedCachePath(sc, cache), bedConfigKey(sc));
         sim = std::move(e);
       }
     } else {
       sc.simulation.initial_overlap_tolerance_m = 1e-3;  // the imported bed is settled: it overlaps
+      sc.simulation.simd_pair_kernel = simd_pairs;
       sc.effects.insert(sc.effects.end(), effects.begin(), effects.end());
       sim = makeSimulation(sc);
       std::ifstream in(xyzr);

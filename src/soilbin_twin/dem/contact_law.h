@@ -159,8 +159,9 @@ inline double stiffestSpring(const PairCoefficients& c, double r_star) {
 
 /// Number of history doubles per contact for the given options: d0, xi (3), and the
 /// rolling spring torque (3) with kEpsd.
+constexpr int kHistorySizeBase = 4, kHistorySizeEpsd = 7;
 inline int contactHistorySize(const ContactModelOptions& o) {
-  return o.rolling_model == RollingModel::kEpsd ? 7 : 4;
+  return o.rolling_model == RollingModel::kEpsd ? kHistorySizeEpsd : kHistorySizeBase;
 }
 
 /// Geometry of one contact, input of contactForce().
@@ -320,6 +321,23 @@ SOILBIN_LANES_INLINE void epsdRolling(typename L::V mu_r, typename L::V k1, type
   if (L::any(over)) m = select<L>(over, L::select(mn2 > zero, mcap / L::sqrt(mn2), zero) * m, m);
 }
 
+/// The EPSD rolling model per lane: where mu_r > 0 the spring torque m (history) advances
+/// by epsdRolling() and the torque on i is the new m; elsewhere m is kept and the torque is
+/// zero. Returns the torque on i.
+template <class L>
+SOILBIN_LANES_INLINE Vec3<L> epsdRollingTorque(typename L::V mu_r, typename L::V k1, typename L::V r_star,
+                                               typename L::V fs, const Vec3<L>& n, const Vec3<L>& w_rel,
+                                               typename L::V dt, Vec3<L>& m) {
+  const typename L::V zero = L::splat(0.0);
+  const Vec3<L> none{zero, zero, zero};
+  const auto on = zero < mu_r;
+  if (!L::any(on)) return none;
+  Vec3<L> next = m;
+  epsdRolling<L>(mu_r, k1, r_star, fs, n, w_rel, dt, next);
+  m = select<L>(on, next, m);
+  return select<L>(on, next, none);
+}
+
 inline Vec3<ScalarLanes> lanes(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 inline Eigen::Vector3d eigen(const Vec3<ScalarLanes>& v) { return Eigen::Vector3d(v.x, v.y, v.z); }
 
@@ -350,19 +368,16 @@ SOILBIN_LANES_INLINE void contactForce(const LawConstants& c, double ct, const C
   out.force = detail::eigen(force);
   out.rolling_i = out.rolling_j = 0.0;
   out.torque_i.setZero();
-  if (c.mu_r > 0.0) {
-    if (o.rolling_model == RollingModel::kConstantTorque) {
-      out.rolling_i = detail::rollingTorque<L>(c.mu_r, fs, g.arm_i);
-      out.rolling_j = detail::rollingTorque<L>(c.mu_r, fs, g.arm_j);
-    } else if (o.rolling_model == RollingModel::kEpsd) {
-      detail::Vec3<L> m{hist[4], hist[5], hist[6]};
-      detail::epsdRolling<L>(c.mu_r, c.k1_per_radius * g.r_star, g.r_star, fs, detail::lanes(g.n), detail::lanes(g.w_rel),
-                             dt, m);
-      hist[4] = m.x;
-      hist[5] = m.y;
-      hist[6] = m.z;
-      out.torque_i = detail::eigen(m);
-    }
+  if (o.rolling_model == RollingModel::kConstantTorque && c.mu_r > 0.0) {
+    out.rolling_i = detail::rollingTorque<L>(c.mu_r, fs, g.arm_i);
+    out.rolling_j = detail::rollingTorque<L>(c.mu_r, fs, g.arm_j);
+  } else if (o.rolling_model == RollingModel::kEpsd) {
+    detail::Vec3<L> m{hist[4], hist[5], hist[6]};
+    out.torque_i = detail::eigen(detail::epsdRollingTorque<L>(c.mu_r, c.k1_per_radius * g.r_star, g.r_star, fs,
+                                                              detail::lanes(g.n), detail::lanes(g.w_rel), dt, m));
+    hist[4] = m.x;
+    hist[5] = m.y;
+    hist[6] = m.z;
   }
 }
 

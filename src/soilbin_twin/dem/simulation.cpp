@@ -156,7 +156,8 @@ void Simulation::Impl::prepare() {
     for (int g : geo_mats) check(a, g, rmin[a], ma, "sphere-geometry pair");
   }
   invalidateCaches();
-  simd_pairs = cfg.model.damping_mode == DampingMode::kTangential && cfg.model.rolling_model != RollingModel::kEpsd && history_size == 4;
+  simd_pairs = cfg.model.damping_mode == DampingMode::kTangential && cfg.simd_pair_kernel;
+  row_blocks = simd_pairs || !cfg.simd_pair_kernel;
   chunks.resize(threads);
   row_sums.resize(threads);
   prepared = true;

@@ -89,6 +89,11 @@ struct SimulationConfig {
   double initial_overlap_tolerance_m = 1e-9;
   int threads = 0;                 ///< OpenMP threads; 0 = OpenMP default
   int spatial_sort_interval = 16;  ///< neighbour-list rebuilds between spatial sorts; 0 = never
+  /// The particle pairs through the SIMD pair kernel where the contact model allows it
+  /// (DampingMode::kTangential, any rolling model and cohesion area); false: the scalar pair
+  /// loop instead, over the same row blocks of the threads, so with the same results to the
+  /// bit (for tests and benchmarks).
+  bool simd_pair_kernel = true;
   std::vector<std::string> validate() const;
 };
 

@@ -92,10 +92,11 @@ struct ClusterRun {
   double momentum_error;
   uint64_t hash;
 };
-ClusterRun runCluster(int threads, bool with_effects, RollingModel rolling = RollingModel::kConstantTorque) {
+ClusterRun runCluster(int threads, bool with_effects, RollingModel rolling = RollingModel::kConstantTorque, bool simd = true) {
   SimulationConfig cfg = noGravity(2e-6);
   cfg.threads = threads;
-  cfg.model.rolling_model = rolling;  // kEpsd: the scalar pair loop instead of the pair kernel
+  cfg.model.rolling_model = rolling;
+  cfg.simd_pair_kernel = simd;  // false: the scalar pair loop and its effect batches instead of the pair kernel
   cfg.initial_overlap_tolerance_m = 2e-5;
   std::vector<std::unique_ptr<ContactEffect>> effects;
   if (with_effects) {
@@ -132,10 +133,12 @@ double maxDistance(const std::vector<Eigen::Vector3d>& a, const std::vector<Eige
 }
 
 TEST(EffectsPass, ThreadedPassKeepsNewtonsThirdLawAndAgreesAcrossThreadCounts) {
-  for (RollingModel rolling : {RollingModel::kConstantTorque, RollingModel::kEpsd}) {
-    const ClusterRun off = runCluster(2, false, rolling);
-    const ClusterRun one = runCluster(1, true, rolling), two = runCluster(2, true, rolling);
-    const ClusterRun again = runCluster(2, true, rolling);
+  const std::pair<RollingModel, bool> paths[] = {
+      {RollingModel::kConstantTorque, true}, {RollingModel::kEpsd, true}, {RollingModel::kEpsd, false}};
+  for (const auto& [rolling, simd] : paths) {
+    const ClusterRun off = runCluster(2, false, rolling, simd);
+    const ClusterRun one = runCluster(1, true, rolling, simd), two = runCluster(2, true, rolling, simd);
+    const ClusterRun again = runCluster(2, true, rolling, simd);
     EXPECT_LT(off.momentum_error, 1e-15);
     EXPECT_LT(one.momentum_error, 1e-15);
     EXPECT_LT(two.momentum_error, 1e-15);

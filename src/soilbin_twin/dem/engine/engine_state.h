@@ -53,10 +53,12 @@ struct PairChunk {
   std::vector<double> in, out;
   std::vector<double> contact;  // the kernel's KernelContactOut fields, for the contact effects
   std::vector<int32_t> ci, cj, ck, cpair;  // i, j, list entry, material-pair index
-  void reserve(int capacity, bool contact_out) {
+  bool epsd = false;  // rows for the EPSD rolling spring's history (detail::kInFieldsEpsd)
+  void reserve(int capacity, bool contact_out, bool with_epsd) {
     cap = (capacity + 3) & ~3;
-    in.assign(static_cast<size_t>(detail::kInFields) * cap, 0.0);
-    out.assign(static_cast<size_t>(detail::kOutFields) * cap, 0.0);
+    epsd = with_epsd;
+    in.assign(static_cast<size_t>(epsd ? detail::kInFieldsEpsd : detail::kInFields) * cap, 0.0);
+    out.assign(static_cast<size_t>(epsd ? detail::kOutFieldsEpsd : detail::kOutFields) * cap, 0.0);
     contact.assign(contact_out ? static_cast<size_t>(detail::kContactOutFields) * cap : 0, 0.0);
     ci.assign(cap, 0); cj.assign(cap, 0); ck.assign(cap, 0); cpair.assign(cap, 0);
   }
@@ -254,6 +256,9 @@ struct Simulation::Impl {
     return delta > pair_max_overlap[material_pair] * r_min;
   }
   bool simd_pairs = false;             // the contact options are the ones the pair kernel implements
+  // the pair pass runs the row blocks of makePartition(): the SIMD path, and the scalar loop
+  // forced in its place (SimulationConfig::simd_pair_kernel false); else omp for static
+  bool row_blocks = false;
 
   // ---- spheres (structure of arrays in storage order, permuted by spatial sorts) --------
   std::vector<Eigen::Vector3d> x, v, w, x_build;  // position, velocity, spin, position at the last rebuild
@@ -420,7 +425,7 @@ struct Simulation::Impl {
   bool pairPhase(int64_t& touching, int64_t& geo_count, double* md2);
   void pairBlockSimd(int b, int e, int tid, Acc* A, Flag& fl, std::vector<GeoRecord>& rec, GeoScratch& scratch,
                      int64_t& touching, int64_t& geo_count, OnTheFlyIntegration* otf);
-  template <int kCap>
+  template <int kCap, bool kEpsd>
   void pairBlockSimdT(int b, int e, int tid, Acc* A, Flag& fl, std::vector<GeoRecord>& rec, GeoScratch& scratch,
                       int64_t& touching, int64_t& geo_count, OnTheFlyIntegration* otf);
   void forcesAndIntegration();

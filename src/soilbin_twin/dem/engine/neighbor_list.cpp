@@ -233,7 +233,7 @@ void Simulation::Impl::rebuild() {
 // function of the neighbour list and the frozen set only (so a run continued from a
 // checkpoint splits as the uninterrupted one), and the
 // results depend only on the state and the thread count. The scalar path keeps omp for
-// schedule(static) with full ranges.
+// schedule(static) with full ranges, unless it runs in the SIMD path's place (row_blocks).
 void Simulation::Impl::makePartition(int T) {
   const int N = n();
   if (part_rebuild == rebuilds && part_threads == T && static_cast<int>(part.size()) == T + 1 && part[T] == N) return;
@@ -242,7 +242,7 @@ void Simulation::Impl::makePartition(int T) {
   part.assign(T + 1, 0);
   acc_lo.assign(T, 0);
   acc_hi.assign(T, N);
-  if (!simd_pairs) {  // not used for rows; the accumulators are full
+  if (!row_blocks) {  // not used for rows; the accumulators are full
     part[T] = N;
     return;
   }

@@ -6,8 +6,9 @@
 /// vector (GCC vector extensions; AVX2 when the CPU has it, else SSE2 pairs).
 ///
 /// Bitwise contract: the kernel instantiates the law's own templates (spherePair(),
-/// normalAndTangential()) for four lanes, for DampingMode::kTangential and a rolling model
-/// without history (kConstantTorque, kNone); the scalar engine instantiates them for one
+/// normalAndTangential(), with RollingModel::kEpsd epsdRollingTorque()) for four lanes, for
+/// DampingMode::kTangential and any rolling model (kConstantTorque's magnitudes are the pair
+/// pass's, from the kernel's kFs and kDelta); the scalar engine instantiates them for one
 /// double. Same IEEE operations in the same order, branches as selects, no FMA contraction
 /// (-ffp-contract=off, no -mfma): results equal the scalar path to the bit on any x86-64
 /// (test dem_pair_kernel_test; the pinned golden hash).
@@ -29,16 +30,21 @@ enum KernelIn : int {
   kVix, kViy, kViz, kVjx, kVjy, kVjz,  // velocities [m/s]
   kWix, kWiy, kWiz, kWjx, kWjy, kWjz,  // angular velocities [rad/s]
   kH0, kH1, kH2, kH3,                 // history: d0, xi (3)
-  kInFields
+  kInFields,
+  // only with PairKernelArgs::epsd (RollingModel::kEpsd): the rolling spring torque (3)
+  kH4 = kInFields, kH5, kH6,
+  kInFieldsEpsd
 };
 enum KernelOut : int {
   kFx, kFy, kFz,      // force on i [N]
-  kTix, kTiy, kTiz,   // a_i x F (torque on i about its centre) [N m]
-  kTjx, kTjy, kTjz,   // a_j x F (j receives minus this) [N m]
+  kTix, kTiy, kTiz,   // a_i x F + M (torque on i about its centre; M the EPSD torque, else 0) [N m]
+  kTjx, kTjy, kTjz,   // a_j x F + M (j receives minus this) [N m]
   kFs, kDelta,        // hysteretic spring force [N], overlap [m]
   kO0, kO1, kO2, kO3,  // new history
   kOverlapFlag,        // 1 if delta > max_overlap_fraction min(r_i, r_j) or the centres coincide, else 0
-  kOutFields
+  kOutFields,
+  kO4 = kOutFields, kO5, kO6,  // only with PairKernelArgs::epsd: the new rolling spring torque
+  kOutFieldsEpsd
 };
 enum KernelContactOut : int {  // only with PairKernelArgs::contact_out (contact effects)
   kNx, kNy, kNz,       // unit normal j -> i
@@ -60,6 +66,9 @@ struct PairKernelArgs {
   const LawConstants* coef = nullptr;  ///< table indexed by cpair
   double dt = 0.0;
   CohesionArea cohesion_area = CohesionArea::kEdemOriginal;
+  /// RollingModel::kEpsd: the history has 7 fields (in: kH0 ... kH6, out: kO0 ... kO6, rows
+  /// up to kInFieldsEpsd and kOutFieldsEpsd) and the torques include the spring torque.
+  bool epsd = false;
   double max_overlap_fraction = 1.0;  ///< blow-up guard (SimulationConfig)
   /// Non-null: also write the KernelContactOut fields (stride cap) for the contact effects.
   double* contact_out = nullptr;

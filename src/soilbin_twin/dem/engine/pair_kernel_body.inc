@@ -3,7 +3,7 @@
 // pair_kernel.cpp (x86-64 baseline) and pair_kernel_avx2.cpp (-mavx2). Define
 // SOILBIN_PAIR_KERNEL_NAME before including. Everything else here has internal linkage,
 // so the two builds never mix. The arithmetic is the contact law's own (contact_law.h:
-// spherePair(), normalAndTangential()), instantiated for four lanes: this file only loads,
+// spherePair(), normalAndTangential(), epsdRollingTorque()), instantiated for four lanes: this file only loads,
 // stores and supplies the lane type.
 
 #include <cstring>
@@ -56,12 +56,13 @@ using V3 = Vec3<Lanes4>;
 
 // The LawConstants of four contacts.
 struct CoefLanes {
-  vd k1_per_radius, k2_over_k1, d0_factor, mu_s, stiffness_factor, damping2, cohesion;
+  vd k1_per_radius, k2_over_k1, d0_factor, mu_s, stiffness_factor, damping2, cohesion, mu_r;
 };
 
 // The body, with the row stride a compile-time constant (kS > 0: every field at a fixed
-// offset, no stride arithmetic or spilled field pointers) or ch.cap at run time (kS = 0).
-template <int kS>
+// offset, no stride arithmetic or spilled field pointers) or ch.cap at run time (kS = 0),
+// and with the EPSD rolling spring (kEpsd) or without.
+template <int kS, bool kEpsd>
 void kernelBody(const PairKernelArgs& ch) {
   const int S = kS > 0 ? kS : ch.cap;
   const double* in = ch.in;
@@ -69,18 +70,19 @@ void kernelBody(const PairKernelArgs& ch) {
   double* geo = ch.contact_out;
   const vd zero = splat(0.0), one = splat(1.0);
   const vd dt = splat(ch.dt);
-  CoefLanes q{zero, zero, zero, zero, zero, zero, zero};
+  CoefLanes q{zero, zero, zero, zero, zero, zero, zero, zero};
   auto coefLanes = [&](int c) {
     if (ch.uniform) {
       const LawConstants& k = ch.coef[ch.pair];
       q = CoefLanes{splat(k.k1_per_radius), splat(k.k2_over_k1), splat(k.d0_factor), splat(k.mu_s),
-                    splat(k.stiffness_factor), splat(k.damping2), splat(k.cohesion)};
+                    splat(k.stiffness_factor), splat(k.damping2), splat(k.cohesion), splat(k.mu_r)};
       return;
     }
     for (int l = 0; l < 4; ++l) {
       const LawConstants& k = ch.coef[ch.cpair[c + l]];
       q.k1_per_radius[l] = k.k1_per_radius; q.k2_over_k1[l] = k.k2_over_k1; q.d0_factor[l] = k.d0_factor;
       q.mu_s[l] = k.mu_s; q.stiffness_factor[l] = k.stiffness_factor; q.damping2[l] = k.damping2; q.cohesion[l] = k.cohesion;
+      if constexpr (kEpsd) q.mu_r[l] = k.mu_r;
     }
   };
   if (ch.uniform) coefLanes(0);
@@ -96,14 +98,22 @@ void kernelBody(const PairKernelArgs& ch) {
     V3 xi{I(kH1), I(kH2), I(kH3)};
     vd fs, fn;
     V3 f;
-    normalAndTangential<Lanes4>(q, ch.cohesion_area, false, false, g.n, g.delta, I(kRstar), zero, I(kCt), g.v_rel, dt,
+    const vd r_star = I(kRstar);
+    normalAndTangential<Lanes4>(q, ch.cohesion_area, false, false, g.n, g.delta, r_star, zero, I(kCt), g.v_rel, dt,
                                 d0, xi, fs, fn, f);
     O(kO0, d0); O(kO1, xi.x); O(kO2, xi.y); O(kO3, xi.z);
     O(kFx, f.x); O(kFy, f.y); O(kFz, f.z);
-    // a x F + torque_i (zero: no rolling spring here), as the scalar pair loop adds them
-    const V3 ti = cross(g.arm_i, f), tj = cross(g.arm_j, f);
-    O(kTix, ti.x + zero); O(kTiy, ti.y + zero); O(kTiz, ti.z + zero);
-    O(kTjx, tj.x + zero); O(kTjy, tj.y + zero); O(kTjz, tj.z + zero);
+    // a x F + torque_i (the EPSD spring torque, else zero), as the scalar pair loop adds them
+    V3 torque{zero, zero, zero};
+    if constexpr (kEpsd) {
+      V3 m{I(kH4), I(kH5), I(kH6)};
+      torque = epsdRollingTorque<Lanes4>(q.mu_r, q.k1_per_radius * r_star, r_star, fs, g.n,
+                                         V3{I(kWix), I(kWiy), I(kWiz)} - V3{I(kWjx), I(kWjy), I(kWjz)}, dt, m);
+      O(kO4, m.x); O(kO5, m.y); O(kO6, m.z);
+    }
+    const V3 ti = cross(g.arm_i, f) + torque, tj = cross(g.arm_j, f) + torque;
+    O(kTix, ti.x); O(kTiy, ti.y); O(kTiz, ti.z);
+    O(kTjx, tj.x); O(kTjy, tj.y); O(kTjz, tj.z);
     O(kFs, fs);
     O(kDelta, g.delta);
     O(kOverlapFlag, g.too_deep ? one : zero);
@@ -118,8 +128,13 @@ void kernelBody(const PairKernelArgs& ch) {
 }  // namespace
 
 void SOILBIN_PAIR_KERNEL_NAME(const PairKernelArgs& ch) {
-  if (ch.cap == kPairChunkStride) kernelBody<kPairChunkStride>(ch);
-  else kernelBody<0>(ch);
+  if (ch.epsd) {
+    if (ch.cap == kPairChunkStride) kernelBody<kPairChunkStride, true>(ch);
+    else kernelBody<0, true>(ch);
+  } else {
+    if (ch.cap == kPairChunkStride) kernelBody<kPairChunkStride, false>(ch);
+    else kernelBody<0, false>(ch);
+  }
 }
 
 }  // namespace soilbin_twin::dem::detail

@@ -95,8 +95,7 @@ bool Simulation::Impl::pairPhase(int64_t& touching, int64_t& geo_count, double* 
       batched = 0;
       geo_from = rec.size();
     };
-#pragma omp for schedule(static) nowait
-    for (int i = 0; i < N; ++i) {
+    auto pairRow = [&](int i) {
       const Eigen::Vector3d xi = x[i], vi = v[i], wi = w[i];
       Eigen::Vector3d Fi = Eigen::Vector3d::Zero(), Ti = Eigen::Vector3d::Zero();
       double Mi = 0.0;
@@ -165,6 +164,12 @@ bool Simulation::Impl::pairPhase(int64_t& touching, int64_t& geo_count, double* 
       A[i].mr += Mi;
       if (gslot[i] > 0) geo_count += geometryOf(i, fl, rec, scratch);
       if (eb && (batched >= static_cast<size_t>(kChunkTarget) || rec.size() - geo_from >= 256)) flushEffects();
+    };
+    if (row_blocks) {  // the SIMD path's rows (SimulationConfig::simd_pair_kernel false): its sums, to the bit
+      for (int i = part[tid]; i < part[tid + 1]; ++i) pairRow(i);
+    } else {
+#pragma omp for schedule(static) nowait
+      for (int i = 0; i < N; ++i) pairRow(i);
     }
     if (eb) flushEffects();  // (nowait: the caller's barrier follows)
   }
@@ -179,20 +184,28 @@ bool Simulation::Impl::pairPhase(int64_t& touching, int64_t& geo_count, double* 
 // mispredicted branch per row).
 void Simulation::Impl::pairBlockSimd(int b, int e, int tid, Acc* A, Flag& fl, std::vector<GeoRecord>& rec, GeoScratch& scratch,
                    int64_t& touching, int64_t& geo_count, OnTheFlyIntegration* otf) {
-  if (kChunkTarget + max_row + 4 <= kFixedCap)
-    pairBlockSimdT<kFixedCap>(b, e, tid, A, fl, rec, scratch, touching, geo_count, otf);
-  else
-    pairBlockSimdT<0>(b, e, tid, A, fl, rec, scratch, touching, geo_count, otf);
+  const bool fixed = kChunkTarget + max_row + 4 <= kFixedCap;
+  if (cfg.model.rolling_model == RollingModel::kEpsd) {
+    if (fixed) pairBlockSimdT<kFixedCap, true>(b, e, tid, A, fl, rec, scratch, touching, geo_count, otf);
+    else pairBlockSimdT<0, true>(b, e, tid, A, fl, rec, scratch, touching, geo_count, otf);
+  } else {
+    if (fixed) pairBlockSimdT<kFixedCap, false>(b, e, tid, A, fl, rec, scratch, touching, geo_count, otf);
+    else pairBlockSimdT<0, false>(b, e, tid, A, fl, rec, scratch, touching, geo_count, otf);
+  }
 }
 
-template <int kCap>  // 0: the stride is ch.cap at run time
+// kCap 0: the stride is ch.cap at run time; kEpsd: RollingModel::kEpsd (7 history doubles
+// per entry, the rolling spring torque through the kernel), else 4
+template <int kCap, bool kEpsd>
 void Simulation::Impl::pairBlockSimdT(int b, int e, int tid, Acc* A, Flag& fl, std::vector<GeoRecord>& rec, GeoScratch& scratch,
                                         int64_t& touching, int64_t& geo_count, OnTheFlyIntegration* otf) {
+  constexpr int HS = kEpsd ? kHistorySizeEpsd : kHistorySizeBase;  // = history_size
+  constexpr int kFields = kEpsd ? detail::kInFieldsEpsd : detail::kInFields;
   PairChunk& ch = chunks[tid];
   if (kCap > 0) {
-    if (ch.cap != kCap) ch.reserve(kCap, pair_effects);
-  } else if (ch.cap < kChunkTarget + max_row + 4) {
-    ch.reserve(kChunkTarget + max_row + 4, pair_effects);
+    if (ch.cap != kCap || ch.epsd != kEpsd) ch.reserve(kCap, pair_effects, kEpsd);
+  } else if (ch.cap < kChunkTarget + max_row + 4 || ch.epsd != kEpsd) {
+    ch.reserve(kChunkTarget + max_row + 4, pair_effects, kEpsd);
   }
   engine::EffectBatch* eb = effects.empty() ? nullptr : &effect_batches[tid];
   auto& row_f = row_sums[tid];
@@ -201,6 +214,7 @@ void Simulation::Impl::pairBlockSimdT(int b, int e, int tid, Acc* A, Flag& fl, s
   ka.coef = law.data();
   ka.dt = dt;
   ka.cohesion_area = cfg.model.cohesion_area;
+  ka.epsd = kEpsd;
   ka.max_overlap_fraction = kernel_max_overlap;
   const bool any_clump = !clumps.empty();
   const size_t S = kCap > 0 ? static_cast<size_t>(kCap) : static_cast<size_t>(ch.cap);
@@ -241,7 +255,7 @@ void Simulation::Impl::pairBlockSimdT(int b, int e, int tid, Acc* A, Flag& fl, s
     for (int i = row0; i < row; ++i)
       if (const size_t s = static_cast<size_t>(GSlot[i])) {
         __builtin_prefetch(GKey + s * kGeoSlots);
-        __builtin_prefetch(GHist + s * kGeoSlots * 4);
+        __builtin_prefetch(GHist + s * kGeoSlots * HS);
       }
     // pass A: separation test, touching pairs compacted without a branch (slot n is
     // written always and kept only if touching); separated ones lose their history
@@ -252,9 +266,9 @@ void Simulation::Impl::pairBlockSimdT(int b, int e, int tid, Acc* A, Flag& fl, s
       const double rs = R[i] + R[j];
       const double d2 = d.squaredNorm();
       const bool apart = d2 >= rs * rs;
-      __builtin_prefetch(H + static_cast<size_t>(k) * 4);  // read in pass B, written after the kernel
+      __builtin_prefetch(H + static_cast<size_t>(k) * HS);  // read in pass B, written after the kernel
       if (apart & (Tch[k] != 0)) {
-        std::fill(H + static_cast<size_t>(k) * 4, H + static_cast<size_t>(k + 1) * 4, 0.0);
+        std::fill(H + static_cast<size_t>(k) * HS, H + static_cast<size_t>(k + 1) * HS, 0.0);
         Tch[k] = 0;
         if (pair_effects) clearPairEffect(k);  // (effectsIndex())
       }
@@ -276,15 +290,18 @@ void Simulation::Impl::pairBlockSimdT(int b, int e, int tid, Acc* A, Flag& fl, s
       col[detail::kVjx * S] = V[j].x(); col[detail::kVjy * S] = V[j].y(); col[detail::kVjz * S] = V[j].z();
       col[detail::kWix * S] = W[i].x(); col[detail::kWiy * S] = W[i].y(); col[detail::kWiz * S] = W[i].z();
       col[detail::kWjx * S] = W[j].x(); col[detail::kWjy * S] = W[j].y(); col[detail::kWjz * S] = W[j].z();
-      const double* h = H + static_cast<size_t>(Ck[c]) * 4;
+      const double* h = H + static_cast<size_t>(Ck[c]) * HS;
       col[detail::kH0 * S] = h[0]; col[detail::kH1 * S] = h[1]; col[detail::kH2 * S] = h[2]; col[detail::kH3 * S] = h[3];
+      if constexpr (kEpsd) {
+        col[detail::kH4 * S] = h[4]; col[detail::kH5 * S] = h[5]; col[detail::kH6 * S] = h[6];
+      }
       const int p = EPair[Ck[c]];  // Mat[i] * material_count + Mat[j]
       Cp[c] = p;
       uniform = uniform && p == pair0;
     }
     if (n > 0) {
       for (int c = n; c < ((n + 3) & ~3); ++c) {  // padding lanes: copies of the last contact
-        for (int f = 0; f < detail::kInFields; ++f) in[f * S + c] = in[f * S + n - 1];
+        for (int f = 0; f < kFields; ++f) in[f * S + c] = in[f * S + n - 1];
         Cp[c] = Cp[n - 1];
       }
       ka.n = n;
@@ -311,9 +328,12 @@ void Simulation::Impl::pairBlockSimdT(int b, int e, int tid, Acc* A, Flag& fl, s
           const int i = Ci[c], j = Cj[c], k = Ck[c];
           const bool first = i != prev;
           prev = i;
-          double* h = H + static_cast<size_t>(k) * 4;
+          double* h = H + static_cast<size_t>(k) * HS;
           h[0] = out[detail::kO0 * S + c]; h[1] = out[detail::kO1 * S + c];
           h[2] = out[detail::kO2 * S + c]; h[3] = out[detail::kO3 * S + c];
+          if constexpr (kEpsd) {
+            h[4] = out[detail::kO4 * S + c]; h[5] = out[detail::kO5 * S + c]; h[6] = out[detail::kO6 * S + c];
+          }
           const double delta = out[detail::kDelta * S + c], fs = out[detail::kFs * S + c];
           if (out[detail::kOverlapFlag * S + c] != 0.0 && beyondGuard(EPair[k], delta, std::min(r[i], r[j])))
             fl.set(i, kOverlap, delta, kPartnerSphere, j);
