@@ -53,10 +53,9 @@ struct PairChunk {
   std::vector<double> in, out;
   std::vector<double> contact;  // the kernel's KernelContactOut fields, for the contact effects
   std::vector<int32_t> ci, cj, ck, cpair;  // i, j, list entry, material-pair index
-  bool epsd = false;  // rows for the EPSD rolling spring's history (detail::kInFieldsEpsd)
-  void reserve(int capacity, bool contact_out, bool with_epsd) {
+  // epsd: with the rows of the EPSD rolling spring's history (detail::kInFieldsEpsd)
+  void reserve(int capacity, bool contact_out, bool epsd) {
     cap = (capacity + 3) & ~3;
-    epsd = with_epsd;
     in.assign(static_cast<size_t>(epsd ? detail::kInFieldsEpsd : detail::kInFields) * cap, 0.0);
     out.assign(static_cast<size_t>(epsd ? detail::kOutFieldsEpsd : detail::kOutFields) * cap, 0.0);
     contact.assign(contact_out ? static_cast<size_t>(detail::kContactOutFields) * cap : 0, 0.0);

@@ -56,7 +56,7 @@ using V3 = Vec3<Lanes4>;
 
 // The LawConstants of four contacts.
 struct CoefLanes {
-  vd k1_per_radius, k2_over_k1, d0_factor, mu_s, stiffness_factor, damping2, cohesion, mu_r;
+  vd k1_per_radius, k2_over_k1, d0_factor, mu_s, stiffness_factor, damping2, cohesion;
 };
 
 // The body, with the row stride a compile-time constant (kS > 0: every field at a fixed
@@ -70,19 +70,21 @@ void kernelBody(const PairKernelArgs& ch) {
   double* geo = ch.contact_out;
   const vd zero = splat(0.0), one = splat(1.0);
   const vd dt = splat(ch.dt);
-  CoefLanes q{zero, zero, zero, zero, zero, zero, zero, zero};
+  CoefLanes q{zero, zero, zero, zero, zero, zero, zero};
+  vd mu_r = zero;  // (kEpsd only)
   auto coefLanes = [&](int c) {
     if (ch.uniform) {
       const LawConstants& k = ch.coef[ch.pair];
       q = CoefLanes{splat(k.k1_per_radius), splat(k.k2_over_k1), splat(k.d0_factor), splat(k.mu_s),
-                    splat(k.stiffness_factor), splat(k.damping2), splat(k.cohesion), splat(k.mu_r)};
+                    splat(k.stiffness_factor), splat(k.damping2), splat(k.cohesion)};
+      if constexpr (kEpsd) mu_r = splat(k.mu_r);
       return;
     }
     for (int l = 0; l < 4; ++l) {
       const LawConstants& k = ch.coef[ch.cpair[c + l]];
       q.k1_per_radius[l] = k.k1_per_radius; q.k2_over_k1[l] = k.k2_over_k1; q.d0_factor[l] = k.d0_factor;
       q.mu_s[l] = k.mu_s; q.stiffness_factor[l] = k.stiffness_factor; q.damping2[l] = k.damping2; q.cohesion[l] = k.cohesion;
-      if constexpr (kEpsd) q.mu_r[l] = k.mu_r;
+      if constexpr (kEpsd) mu_r[l] = k.mu_r;
     }
   };
   if (ch.uniform) coefLanes(0);
@@ -107,7 +109,7 @@ void kernelBody(const PairKernelArgs& ch) {
     V3 torque{zero, zero, zero};
     if constexpr (kEpsd) {
       V3 m{I(kH4), I(kH5), I(kH6)};
-      torque = epsdRollingTorque<Lanes4>(q.mu_r, q.k1_per_radius * r_star, r_star, fs, g.n,
+      torque = epsdRollingTorque<Lanes4>(mu_r, q.k1_per_radius * r_star, r_star, fs, g.n,
                                          V3{I(kWix), I(kWiy), I(kWiz)} - V3{I(kWjx), I(kWjy), I(kWjz)}, dt, m);
       O(kO4, m.x); O(kO5, m.y); O(kO6, m.z);
     }

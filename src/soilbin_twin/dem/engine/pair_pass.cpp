@@ -202,9 +202,9 @@ void Simulation::Impl::pairBlockSimdT(int b, int e, int tid, Acc* A, Flag& fl, s
   constexpr int HS = kEpsd ? kHistorySizeEpsd : kHistorySizeBase;  // = history_size
   constexpr int kFields = kEpsd ? detail::kInFieldsEpsd : detail::kInFields;
   PairChunk& ch = chunks[tid];
-  if (kCap > 0) {
-    if (ch.cap != kCap || ch.epsd != kEpsd) ch.reserve(kCap, pair_effects, kEpsd);
-  } else if (ch.cap < kChunkTarget + max_row + 4 || ch.epsd != kEpsd) {
+  if (kCap > 0) {  // (kEpsd is the configuration's: the same at every call)
+    if (ch.cap != kCap) ch.reserve(kCap, pair_effects, kEpsd);
+  } else if (ch.cap < kChunkTarget + max_row + 4) {
     ch.reserve(kChunkTarget + max_row + 4, pair_effects, kEpsd);
   }
   engine::EffectBatch* eb = effects.empty() ? nullptr : &effect_batches[tid];
