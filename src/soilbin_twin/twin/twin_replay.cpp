@@ -72,13 +72,26 @@ Eigen::AlignedBox3d meshBounds(const dem::TriangleMesh& mesh) {
 }
 
 /// Removes the particles inside the (radius-inflated) bounding box of `mesh` placed at
-/// `position`; returns the box's width in y [m].
-double clearFootprint(dem::Simulation& sim, const dem::TriangleMesh& mesh, const Eigen::Vector3d& position) {
+/// `position`: free spheres, and soil clumps (a paper_clump bed) with an element inside, but
+/// never clump `keep` (the sensor), whose index `*keep` follows the removals; returns the
+/// box's width in y [m].
+double clearFootprint(dem::Simulation& sim, const dem::TriangleMesh& mesh, const Eigen::Vector3d& position, int* keep) {
   const Eigen::AlignedBox3d bounds = meshBounds(mesh);
   const Eigen::Vector3d lo = bounds.min() + position, hi = bounds.max() + position;
-  sim.removeSpheres([&](const Eigen::Vector3d& p, double r) {
+  auto inside = [&](const Eigen::Vector3d& p, double r) {
     return (p.array() > lo.array() - r).all() && (p.array() < hi.array() + r).all();
-  });
+  };
+  sim.removeSpheres(inside);
+  std::vector<char> hit(sim.clumpCount(), 0);  // marked in one pass, removed from the last
+  for (int i = 0; i < sim.sphereCount(); ++i) {
+    const int c = sim.sphereClump()[i];
+    if (c >= 0 && c != *keep && inside(sim.positions()[i], sim.radii()[i])) hit[c] = 1;
+  }
+  for (int c = sim.clumpCount() - 1; c >= 0; --c)
+    if (hit[c]) {
+      sim.removeClump(c);
+      if (*keep > c) --*keep;
+    }
   return hi.y() - lo.y();
 }
 
@@ -300,7 +313,7 @@ void TwinReplay::prepare() {
   measured_mesh_count_ = static_cast<int>(config_.measured_meshes.size());
   for (const auto& f : config_.toolMeshFiles()) {
     dem::TriangleMesh mesh = dem::TriangleMesh::readStl(f);
-    const double width = clearFootprint(*sim_, mesh, tool_start_box_);
+    const double width = clearFootprint(*sim_, mesh, tool_start_box_, &sensor_clump_);
     if (width > scene_.bed.box_m.y())
       throw std::runtime_error(f + " is " + std::to_string(width) + " m wide: it does not fit the " +
                                std::to_string(scene_.bed.box_m.y()) + " m wide bed of " + config_.scene_file);
@@ -529,7 +542,7 @@ void TwinReplay::prepareVpMotion(double surface) {
     dem::BodyKinematics k = profile.at(sim_t0_);
     // Particles standing above the mean surface where the cone starts would be caught
     // inside it: clear its start pose's footprint, as for the HP.
-    clearFootprint(*sim_, mesh, k.position);
+    clearFootprint(*sim_, mesh, k.position, &sensor_clump_);
     const int m = sim_->addMesh(mesh, material, k);
     sim_->setMeshMotion(m, [profile](double time) { return profile.at(time); });
     tool_meshes_.push_back(m);

@@ -261,6 +261,34 @@ TEST(BaseCandidate, ActsInTheReplayOnTheScenesOwnBed) {
   EXPECT_LT(draught({{"rolling_friction_soil_soil", -0.35}}), 0.5 * base) << base << " N without a change";
 }
 
+// The tool's footprint is cleared of soil clumps too (the paper's clumps of four spheres): a
+// clump left inside the sweep's start box overlapped the blade by 6.5 mm and stopped the
+// paper bench's clump sweep before its first row. The tiny sweep through a clump bed runs.
+TEST(TwinReplay, AClumpBedIsClearedFromTheToolsFootprint) {
+  const std::string data = std::string(SOILBIN_SOURCE_DIR) + "/test/data/twin/tiny/";
+  std::ifstream in(data + "tiny_scene.yaml");
+  std::string scene((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  scene.replace(scene.find("  seed:"), 0, "  particle_shape: paper_clump\n");
+  scene.replace(scene.find("estimated_solid_fraction: 0.55"), 30, "estimated_solid_fraction: 0.40");
+  scene.replace(scene.find("../../../../config/dem/"), 23, std::string(SOILBIN_SOURCE_DIR) + "/config/dem/");
+  scene.replace(scene.find("paper_materials_spheres.yaml"), 28, "paper_materials_clumps.yaml");
+  const std::string scene_file = writeTemp("_test_clump_scene.yaml", scene);
+  std::ifstream sin(data + "tiny_sweep.yaml");
+  std::string sweep((std::istreambuf_iterator<char>(sin)), std::istreambuf_iterator<char>());
+  sweep.replace(sweep.find("scene_file: tiny_scene.yaml"), 27, "scene_file: " + scene_file);
+  sweep.replace(sweep.find("../../../../config/tools/"), 25, std::string(SOILBIN_SOURCE_DIR) + "/config/tools/");
+  const auto config = TwinConfig::loadFile(writeTemp("_test_clump_sweep.yaml", sweep));
+  TwinModel model;
+  model.threads = 1;
+  // (a shorter pass than the spheres': at the end wall the tiny box squeezes the clumps past the overlap guard)
+  const auto run = replayPass(config, test::horizontalPass("hp_sweep", 1.28), {}, 5.0, model);
+  ASSERT_GT(run.column("sweep_force_n").size(), 5u);
+  EXPECT_LT(run.metadata.at("bodies"), run.metadata.at("spheres")) << "a bed of clumps";
+  double peak = 0.0;
+  for (double f : run.column("sweep_force_n")) peak = std::max(peak, std::abs(f));
+  EXPECT_GT(peak, 10.0) << "the sweep met the clumps";
+}
+
 TEST(VpScenario, PassesWithoutUsablePointsAreRefused) {
   const auto c = TwinConfig::loadFile(kConfig + "set_small_vp.yaml");
   const auto scene = dem::loadSceneConfig(c.scene_file);
