@@ -75,9 +75,16 @@ def main(work):
             verdict = "both named in the top 3" if named else "not both named"
             verdict += " (" + ", ".join(f"{t}: " + ("added" if t == chosen else "not detectable" if t in not_detectable
                                                     else "not added") for t in truth_effects) + ")"
-        else:  # base
+        else:  # base: a changed base parameter; with BASE=1 the catalog offers its recalibration
+            wanted = f"base recalibration ({truth.split('=')[0]})"
             high = bool(chosen) and float(best["probability"]) >= 0.9
-            verdict = f"attributed to {chosen} with high confidence" if high else "not attributed with high confidence"
+            if chosen == "base":
+                verdict = "base recalibration found" if best["model"] == wanted else f"{best['model']}: another base parameter"
+            elif chosen:
+                verdict = f"attributed to {chosen}" + (" with high confidence" if high else "")
+            else:
+                verdict = "not attributed" + (": unexplained" if "Unexplained" in sel.get("verdict", "") else
+                                              ": no missing effect" if "no missing effect" in sel.get("verdict", "") else "")
         top_text = ", ".join(f"{m['model']} {100 * float(m['probability']):.1f} %" for m in models[:3])
         rows.append((name, kind, truth, chosen or "-", top_text, verdict, dev, str(load(os.path.join(case, "result.yaml"))["wall_s"])))
     widths = [max(len(r[i]) for r in rows + [("case", "kind", "truth", "added", "calibrated fit (top 3)", "verdict", "avg dev %", "wall s")]) for i in range(8)]
