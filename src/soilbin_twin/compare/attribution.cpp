@@ -251,6 +251,8 @@ AttributionResult attributeResidual(const ResidualVector& baseline, const std::v
   // mean over beds divides that by their number.
   auto runScatter = [&](const Fingerprint& f) { return 2.0 * noise.twin_bed_share / static_cast<double>(f.beds); };
   std::vector<double> resolution_z(static_cast<std::size_t>(K), std::numeric_limits<double>::infinity());
+  // +1, or −1 for a base candidate (two-sided) whose decrease moves the twin towards the measurement
+  std::vector<int> direction(static_cast<std::size_t>(K), 1);
   for (Eigen::Index k = 0; k < K; ++k) {
     // Detectable: the change the probed step makes (s̃·step, not s̃ per parameter unit, which
     // depends on the unit) stands out of the noise, and out of the scatter of its own runs.
@@ -264,11 +266,9 @@ AttributionResult attributeResidual(const ResidualVector& baseline, const std::v
     if (!detectable[static_cast<std::size_t>(k)]) Sd.col(k).setZero();
     // a base candidate is two-sided: its column enters the non-negative fit in the direction
     // that moves the twin towards the measurement, and its amplitude comes back signed
-    if (isBaseCandidate(f.effect) && St.col(k).dot(rt) < 0.0) Sd.col(k) = -Sd.col(k);
+    if (isBaseCandidate(f.effect) && St.col(k).dot(rt) < 0.0) direction[static_cast<std::size_t>(k)] = -1;
+    Sd.col(k) *= direction[static_cast<std::size_t>(k)];
   }
-  auto direction = [&](Eigen::Index k) {
-    return isBaseCandidate(fps[static_cast<std::size_t>(k)].effect) && St.col(k).dot(rt) < 0.0 ? -1 : 1;
-  };
   const Eigen::VectorXd a = K > 0 ? nnls(Sd, rt) : Eigen::VectorXd();
   const Eigen::VectorXd rem = K > 0 ? Eigen::VectorXd(rt - Sd * a) : rt;
   res.remainder_chi2 = rem.squaredNorm();
@@ -295,7 +295,7 @@ AttributionResult attributeResidual(const ResidualVector& baseline, const std::v
       c.fraction_alone = res.residual_chi2 > 0.0 ? c.score / res.residual_chi2 : 0.0;
     }
     c.confidence = std::erf(std::sqrt(c.score / 2.0));
-    c.direction = direction(k);
+    c.direction = direction[static_cast<std::size_t>(k)];
     c.helps = c.direction * sr > 0.0;
     c.threshold = score_threshold;
     c.significant = c.detectable && c.helps && c.score > score_threshold;

@@ -308,7 +308,7 @@ TrenchReport trenchAndPlace(const SceneConfig& sc, Simulation& sim, std::optiona
     return false;
   });
   // soil clumps (particle_shape: paper_clump) in the trench or touching the sensor go too: marked
-  // in one pass over the elements, then removed from the last, so the marks keep their indices
+  // in one pass over the elements, removed in one
   std::vector<char> clump_hit(sim.clumpCount(), 0);
   for (int c = 0; c < sim.clumpCount(); ++c) {
     const Eigen::Vector3d p = sim.clumpState(c).position;
@@ -320,11 +320,7 @@ TrenchReport trenchAndPlace(const SceneConfig& sc, Simulation& sim, std::optiona
     for (size_t k = 0; k < centers.size() && !clump_hit[c]; ++k)
       clump_hit[c] = (sim.positions()[i] - centers[k]).norm() < sim.radii()[i] + tpl.spheres()[k].radius_m;
   }
-  for (int c = sim.clumpCount() - 1; c >= 0; --c)
-    if (clump_hit[c]) {
-      sim.removeClump(c);
-      ++rep.removed;
-    }
+  rep.removed += sim.removeClumps(clump_hit);
   rep.clump = sim.addClump(tpl, sc.materials.index(s.material), T);
   const double share = tpl.unionVolume() * before.core_bulk_density_kg_per_m3 /
                        std::max(1.0, sc.materials.material(sc.materials.index(sc.bed.particle_material)).density_kg_per_m3) /

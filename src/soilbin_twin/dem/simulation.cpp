@@ -343,19 +343,38 @@ int Simulation::removeSpheres(const std::function<bool(const Eigen::Vector3d&, d
 }
 
 void Simulation::removeClump(int c) {
-  auto& I = *impl_;
   if (c < 0 || c >= clumpCount()) throw std::out_of_range("clump index " + std::to_string(c));
+  std::vector<char> remove(clumpCount(), 0);
+  remove[c] = 1;
+  removeClumps(remove);
+}
+
+int Simulation::removeClumps(const std::vector<char>& remove) {
+  auto& I = *impl_;
+  if (remove.size() != static_cast<std::size_t>(clumpCount()))
+    throw std::invalid_argument("removeClumps: " + std::to_string(remove.size()) + " flags for " +
+                                std::to_string(clumpCount()) + " clumps");
+  std::vector<int> renumbered(remove.size(), -1);  // old clump index -> new (-1: removed)
+  int next = 0;
+  for (std::size_t c = 0; c < remove.size(); ++c)
+    if (!remove[c]) renumbered[c] = next++;
+  const int removed = clumpCount() - next;
+  if (removed == 0) return 0;
   std::vector<int> keep;
   for (int i = 0; i < I.n(); ++i)
-    if (I.body[i] != c) keep.push_back(i);
+    if (I.body[i] < 0 || !remove[static_cast<std::size_t>(I.body[i])]) keep.push_back(i);
   if (I.list_valid) I.collectHistory();
-  I.clumps.erase(I.clumps.begin() + c);
+  decltype(I.clumps) kept;
+  for (std::size_t c = 0; c < remove.size(); ++c)
+    if (!remove[c]) kept.push_back(std::move(I.clumps[c]));
+  I.clumps = std::move(kept);
   I.permute(keep);
   for (auto& b : I.body)
-    if (b > c) --b;
+    if (b >= 0) b = renumbered[static_cast<std::size_t>(b)];
   I.refreshClumpIndex();
   I.force_rebuild = true;
   I.prepared = false;
+  return removed;
 }
 
 void Simulation::step(int64_t nsteps) {

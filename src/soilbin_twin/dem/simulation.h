@@ -202,6 +202,10 @@ class Simulation {
   int removeSpheres(const std::function<bool(const Eigen::Vector3d&, double)>& remove);
   /// Removes a clump and its element spheres.
   void removeClump(int clump);
+  /// Removes every clump c with remove[c] != 0 (one flag per clump) and their element spheres
+  /// in one pass; the others keep their order (a kept clump's index falls by the number of
+  /// removed ones before it). Returns how many were removed.
+  int removeClumps(const std::vector<char>& remove);
   /// Sets (or, with enabled = false, removes: every sphere wakes at the next step) the
   /// active region; throws std::invalid_argument naming the bad setting and its range.
   void setActiveRegion(const ActiveRegion& region);

@@ -73,32 +73,33 @@ std::vector<AdmissibleRange> admissibleRanges(const compare::DiagnosisSetup& set
   for (const auto& entry : setup.catalog) {
     const auto& c = entry.candidate;
     AdmissibleRange r{c.effect, c.parameter, c.lower, c.upper, c.upper, ""};
-    if (compare::isBaseCandidate(c.effect)) {  // a change of a base parameter: it must keep the value >= 0
-      for (const auto& [name, scene] : all) {
-        const double value = baseParameterValue(scene, c.parameter);
-        if (value + c.lower < 0.0)
-          throw std::invalid_argument(setup.source + ": catalog base candidate " + c.parameter + ": its lower change " +
-                                      core::formatNumber(c.lower) + " takes scene " + name + "'s value " +
-                                      core::formatNumber(value) + " (" + scene.source + ") below 0; the least allowed is " +
-                                      core::formatNumber(-value));
-        r.limit += (r.limit.empty() ? "" : ", ") + std::string("scene ") + name + " value " + core::formatNumber(value);
-      }
-      r.limit = "base parameter, changes added to the scenes' values (" + r.limit + ")";
-      out.push_back(r);
-      continue;
-    }
+    const bool base = compare::isBaseCandidate(c.effect);
     for (const auto& [name, scene] : all) {
       const auto sites = contactSites(scene);
       const auto limits = stabilityLimits(scene);
-      const auto bound = dem::admissibleUpperBound(c.effect, c.parameter, entry.fixed_params, c.lower, c.upper,
-                                                   scene.materials, sites, limits);
+      if (base && baseParameterValue(scene, c.parameter) + c.lower < 0.0)  // a change must keep the value >= 0
+        throw std::invalid_argument(setup.source + ": catalog base candidate " + c.parameter + ": its lower change " +
+                                    core::formatNumber(c.lower) + " takes scene " + name + "'s value " +
+                                    core::formatNumber(baseParameterValue(scene, c.parameter)) + " (" + scene.source +
+                                    ") below 0; the least allowed is " +
+                                    core::formatNumber(-baseParameterValue(scene, c.parameter)));
+      // the problems at value v: the effect's probes, or the base law's with the change v
+      auto problems = [&](double v) {
+        if (base) {
+          dem::SceneConfig changed = scene;
+          applyBaseChanges(changed, {{c.parameter, v}});
+          return dem::baseLawStabilityProblems(changed.materials, sites, limits);
+        }
+        auto params = entry.fixed_params;
+        params[c.parameter] = v;
+        return dem::effectStabilityProblems(dem::parseEffectSpec(c.effect, params), scene.materials, sites, limits);
+      };
+      const auto bound = dem::largestStableValue(c.lower, c.upper, [&](double v) { return problems(v).empty(); });
       if (bound && r.admissible_upper && *bound >= *r.admissible_upper) continue;
       r.admissible_upper = bound;
       // the probe just above the bound says which contact limits it
-      auto params = entry.fixed_params;
-      params[c.parameter] = bound ? std::min(c.upper, *bound * 1.01 + 1e-12) : c.lower;
-      const auto problems = dem::effectStabilityProblems(dem::parseEffectSpec(c.effect, params), scene.materials, sites, limits);
-      r.limit = "scene " + name + " (" + scene.source + ")" + (problems.empty() ? "" : ": " + problems.front());
+      const auto why = problems(bound ? std::min(c.upper, *bound + 0.01 * std::abs(*bound) + 1e-12) : c.lower);
+      r.limit = "scene " + name + " (" + scene.source + ")" + (why.empty() ? "" : ": " + why.front());
       if (!bound) break;
     }
     out.push_back(r);

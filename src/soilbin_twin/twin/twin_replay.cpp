@@ -32,12 +32,10 @@ bool toolInPass(const std::string& scenario_tool, const std::string& pass_tool) 
   return scenario_tool == "vp" && pass_tool == "vp";
 }
 
-/// The settled bed of the scene's base model, then (when any effect is on, or the replay has
-/// its own time step) the same bed in an engine with the effects and that step: the
-/// checkpoint of the base model loaded into it.
-/// The scene's bed (deposited with the scene's materials, without effects), loaded into an
-/// engine with the scene's effects and `replay_materials` (the scene's with a base
-/// candidate's changes: base_parameters.h; nullptr: the scene's own).
+/// The settled bed of the scene's base model, then (when any effect is on, the replay has its
+/// own time step, or `replay_materials` is given: the scene's with a base candidate's changes,
+/// base_parameters.h) the same bed in an engine with the effects, that step and those
+/// materials: the checkpoint of the base model loaded into it.
 std::unique_ptr<dem::Simulation> loadBed(const dem::SceneConfig& scene, const std::string& cache_dir,
                                          dem::BedReport* report, double replay_time_step_s,
                                          const dem::MaterialTable* replay_materials) {
@@ -82,16 +80,13 @@ double clearFootprint(dem::Simulation& sim, const dem::TriangleMesh& mesh, const
     return (p.array() > lo.array() - r).all() && (p.array() < hi.array() + r).all();
   };
   sim.removeSpheres(inside);
-  std::vector<char> hit(sim.clumpCount(), 0);  // marked in one pass, removed from the last
+  std::vector<char> hit(sim.clumpCount(), 0);
   for (int i = 0; i < sim.sphereCount(); ++i) {
     const int c = sim.sphereClump()[i];
     if (c >= 0 && c != *keep && inside(sim.positions()[i], sim.radii()[i])) hit[c] = 1;
   }
-  for (int c = sim.clumpCount() - 1; c >= 0; --c)
-    if (hit[c]) {
-      sim.removeClump(c);
-      if (*keep > c) --*keep;
-    }
+  if (*keep >= 0) *keep -= static_cast<int>(std::count(hit.begin(), hit.begin() + *keep, 1));
+  sim.removeClumps(hit);
   return hi.y() - lo.y();
 }
 

@@ -227,6 +227,16 @@ TEST(BaseCandidate, ChangesTheSoilPairAndIsCheckedByNameAndRange) {
   const auto name = messageOf([&] { load(write("diag_base_name.yaml", "{effect: base, parameter: rolling_friction, step: 0.05, lower: -0.1, upper: 0.6}")); });
   EXPECT_NE(name.find("catalog[0].parameter"), std::string::npos) << name;
   EXPECT_NE(name.find("rolling_friction_soil_soil"), std::string::npos) << name;
+  // the cohesion energy's range is narrowed where the base law's own cohesion would collapse a
+  // soil-soil contact (k dA/d(delta) above K1/2: about 4e6 J/m^3 in all; the tiny sweep blew
+  // up at 4.4e6), as an effect's range is
+  auto coh = load(write("diag_base_coh.yaml", "{effect: base, parameter: cohesion_energy_density_soil_soil_j_per_m3, step: 2e5, lower: -3e5, upper: 1e7}"));
+  const auto coh_ranges = admissibleRanges(coh, PassSetConfig::loadFile(coh.pass_set_file));
+  ASSERT_TRUE(coh_ranges[0].narrowed()) << coh_ranges[0].limit;
+  EXPECT_GT(*coh_ranges[0].admissible_upper, 1.2e6);
+  EXPECT_LT(*coh_ranges[0].admissible_upper, 4.0e6);
+  EXPECT_NE(coh_ranges[0].limit.find("the base law's cohesion on sandy_soil-sandy_soil contacts"), std::string::npos)
+      << coh_ranges[0].limit;
   // a lower change below the scene's value is refused before any run, with the least allowed
   auto low = load(write("diag_base_low.yaml", "{effect: base, parameter: rolling_friction_soil_soil, step: 0.05, lower: -3, upper: 0.6}"));
   const auto refused = messageOf([&] { admissibleRanges(low, PassSetConfig::loadFile(low.pass_set_file)); });

@@ -43,16 +43,18 @@ std::string format(double v) {
   return o.str();
 }
 
-}  // namespace
-
-std::vector<StabilityProbe> probeEffectStability(const EffectSpec& spec, const MaterialTable& materials,
-                                                 const std::vector<ContactSite>& sites, const StabilityLimits& limits) {
-  const auto effect = makeContactEffect(spec, materials);
+/// The probes of `effect` on every site, or of the base law alone when `effect` is null
+/// (`what` names it in the messages).
+std::vector<StabilityProbe> probeSites(const ContactEffect* effect, const std::string& what, const MaterialTable& materials,
+                                       const std::vector<ContactSite>& sites, const StabilityLimits& limits) {
+  auto effectForce = [&](const ContactSite& s, double r_star, double z, double overlap, double v_n) {
+    return effect ? normalForce(*effect, s, r_star, z, overlap, v_n) : 0.0;
+  };
   std::vector<StabilityProbe> out;
   for (const auto& s : sites) {
     StabilityProbe worst;
     worst.site = s.name;
-    if (!actsOn(*effect, s)) {
+    if (effect && !actsOn(*effect, s)) {
       out.push_back(worst);
       continue;
     }
@@ -62,12 +64,12 @@ std::vector<StabilityProbe> probeEffectStability(const EffectSpec& spec, const M
     for (double r_star : {s.r_star_min_m, s.r_star_max_m}) {
       for (double z : {s.z_min_m, s.z_max_m}) {
         const double d1 = 0.01 * r_star, d2 = 0.02 * r_star;
-        const double k_effect = -(normalForce(*effect, s, r_star, z, d2, 0.0) - normalForce(*effect, s, r_star, z, d1, 0.0)) / (d2 - d1);
+        const double k_effect = -(effectForce(s, r_star, z, d2, 0.0) - effectForce(s, r_star, z, d1, 0.0)) / (d2 - d1);
         const double k_base = cohesion * (cohesionArea(limits.contact_model.cohesion_area, r_star, d2, s.geometry) -
                                           cohesionArea(limits.contact_model.cohesion_area, r_star, d1, s.geometry)) / (d2 - d1);
         const double k1 = kK1PerRadiusYield * r_star * y;
         // approach (v_n < 0): a damper pushes back, F_n > 0
-        const double c_effect = normalForce(*effect, s, r_star, z, d1, -1.0) - normalForce(*effect, s, r_star, z, d1, 0.0);
+        const double c_effect = effectForce(s, r_star, z, d1, -1.0) - effectForce(s, r_star, z, d1, 0.0);
         const double damping = c_effect * limits.time_step_s / s.mass_min_kg;
         const double attractive = k_effect + k_base;
         const double margin = std::max(attractive / (limits.max_attractive_fraction * k1), damping / limits.max_damping_per_step);
@@ -83,7 +85,7 @@ std::vector<StabilityProbe> probeEffectStability(const EffectSpec& spec, const M
     }
     if (!worst.stable) {
       std::ostringstream why;
-      why << "effect " << spec.type << " on " << s.name << " contacts (R* " << format(worst.r_star_m) << " m, z "
+      why << what << " on " << s.name << " contacts (R* " << format(worst.r_star_m) << " m, z "
           << format(worst.z_m) << " m): ";
       if (worst.attractive_n_per_m > limits.max_attractive_fraction * worst.k1_n_per_m)
         why << "attractive stiffness " << format(worst.attractive_n_per_m) << " N/m (with the base cohesion's) exceeds "
@@ -99,23 +101,32 @@ std::vector<StabilityProbe> probeEffectStability(const EffectSpec& spec, const M
   return out;
 }
 
-std::vector<std::string> effectStabilityProblems(const EffectSpec& spec, const MaterialTable& materials,
-                                                 const std::vector<ContactSite>& sites, const StabilityLimits& limits) {
+std::vector<std::string> unstable(const std::vector<StabilityProbe>& probes) {
   std::vector<std::string> problems;
-  for (const auto& p : probeEffectStability(spec, materials, sites, limits))
+  for (const auto& p : probes)
     if (!p.stable) problems.push_back(p.why);
   return problems;
 }
 
-std::optional<double> admissibleUpperBound(const std::string& effect, const std::string& parameter,
-                            const std::map<std::string, double>& fixed, double lower, double upper,
-                            const MaterialTable& materials, const std::vector<ContactSite>& sites,
-                            const StabilityLimits& limits) {
-  auto stable = [&](double v) {
-    auto params = fixed;
-    params[parameter] = v;
-    return effectStabilityProblems(parseEffectSpec(effect, params), materials, sites, limits).empty();
-  };
+}  // namespace
+
+std::vector<StabilityProbe> probeEffectStability(const EffectSpec& spec, const MaterialTable& materials,
+                                                 const std::vector<ContactSite>& sites, const StabilityLimits& limits) {
+  const auto effect = makeContactEffect(spec, materials);
+  return probeSites(effect.get(), "effect " + spec.type, materials, sites, limits);
+}
+
+std::vector<std::string> effectStabilityProblems(const EffectSpec& spec, const MaterialTable& materials,
+                                                 const std::vector<ContactSite>& sites, const StabilityLimits& limits) {
+  return unstable(probeEffectStability(spec, materials, sites, limits));
+}
+
+std::vector<std::string> baseLawStabilityProblems(const MaterialTable& materials, const std::vector<ContactSite>& sites,
+                                                  const StabilityLimits& limits) {
+  return unstable(probeSites(nullptr, "the base law's cohesion", materials, sites, limits));
+}
+
+std::optional<double> largestStableValue(double lower, double upper, const std::function<bool(double)>& stable) {
   if (stable(upper)) return upper;
   if (!stable(lower)) return std::nullopt;
   double good = lower, bad = upper;
@@ -124,6 +135,17 @@ std::optional<double> admissibleUpperBound(const std::string& effect, const std:
     (stable(mid) ? good : bad) = mid;
   }
   return good;
+}
+
+std::optional<double> admissibleUpperBound(const std::string& effect, const std::string& parameter,
+                            const std::map<std::string, double>& fixed, double lower, double upper,
+                            const MaterialTable& materials, const std::vector<ContactSite>& sites,
+                            const StabilityLimits& limits) {
+  return largestStableValue(lower, upper, [&](double v) {
+    auto params = fixed;
+    params[parameter] = v;
+    return effectStabilityProblems(parseEffectSpec(effect, params), materials, sites, limits).empty();
+  });
 }
 
 }  // namespace soilbin_twin::dem

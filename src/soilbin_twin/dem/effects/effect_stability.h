@@ -16,6 +16,7 @@
 /// The probes are exact for effects linear in overlap and in normal velocity (every effect of
 /// the catalog) and a check at two points for others.
 
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -63,6 +64,15 @@ std::vector<StabilityProbe> probeEffectStability(const EffectSpec& spec, const M
 /// effect, the contact kind and the numbers.
 std::vector<std::string> effectStabilityProblems(const EffectSpec& spec, const MaterialTable& materials,
                                                  const std::vector<ContactSite>& sites, const StabilityLimits& limits);
+
+/// The messages of the unstable probes of the base law alone (its linear cohesion against
+/// K1, no effect): a base recalibration of the cohesion energy density is checked with it.
+std::vector<std::string> baseLawStabilityProblems(const MaterialTable& materials, const std::vector<ContactSite>& sites,
+                                                  const StabilityLimits& limits);
+
+/// The largest v in [lower, upper] with `stable` true on all of [lower, v], assuming the
+/// instability grows with v; to 1e-3 relative by bisection; nullopt when `lower` is unstable.
+std::optional<double> largestStableValue(double lower, double upper, const std::function<bool(double)>& stable);
 
 /// The admissible part of [lower, upper] of one parameter of an effect (the others at
 /// `fixed`): the largest value v in [lower, upper] with every value of [lower, v] stable,
