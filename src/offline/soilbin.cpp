@@ -13,6 +13,9 @@
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
 #include <unistd.h>
 #include <optional>
 #include <iostream>
@@ -32,6 +35,7 @@
 #include "soilbin_twin/compare/diagnosis_loop.h"
 #include "soilbin_twin/twin/effect_admissibility.h"
 #include "soilbin_twin/twin/evaluation_cache.h"
+#include "soilbin_twin/twin/evaluation_farm.h"
 #include "soilbin_twin/twin/liggghts_deck.h"
 #include "soilbin_twin/twin/liggghts_run.h"
 #include "soilbin_twin/twin/liggghts_scenario.h"
@@ -358,11 +362,117 @@ int printPlan(const soilbin_twin::compare::DiagnosisSetup& setup, const soilbin_
   return 0;
 }
 
+/// The other processes of `soilbin diagnose --processes N`: this program again with the same
+/// arguments, as ranks 1 .. N-1 of the farm `member` (twin/evaluation_farm.h), each told so by
+/// SOILBIN_FARM_RANK/SIZE/RUN. They die with this process (PR_SET_PDEATHSIG).
+class FarmChildren {
+ public:
+  FarmChildren(const std::vector<std::string>& argv, const soilbin_twin::twin::FarmMember& member,
+               const std::string& out_dir)
+      : out_dir_(out_dir) {
+    const pid_t parent = getpid();
+    for (int r = 1; r < member.size; ++r) {
+      const pid_t pid = fork();
+      if (pid < 0) throw std::runtime_error(std::string("--processes: cannot start a process: ") + std::strerror(errno));
+      if (pid == 0) {
+        prctl(PR_SET_PDEATHSIG, SIGTERM);
+        if (getppid() != parent) _exit(1);
+        setenv("SOILBIN_FARM_RANK", std::to_string(r).c_str(), 1);
+        setenv("SOILBIN_FARM_SIZE", std::to_string(member.size).c_str(), 1);
+        setenv("SOILBIN_FARM_RUN", member.run_id.c_str(), 1);
+        std::vector<char*> args;
+        for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+        args.push_back(nullptr);
+        execv("/proc/self/exe", args.data());
+        std::fprintf(stderr, "--processes: cannot run /proc/self/exe: %s\n", std::strerror(errno));
+        _exit(127);
+      }
+      pids_.push_back({r, pid, false});
+    }
+  }
+  ~FarmChildren() {
+    for (auto& c : pids_)
+      if (!c.reaped) {
+        kill(c.pid, SIGTERM);
+        waitpid(c.pid, nullptr, 0);
+      }
+  }
+  /// Throws naming a child that has exited with an error (or every one, with `wait`, after
+  /// waiting for them all).
+  void check(bool wait = false) {
+    for (auto& c : pids_) {
+      if (c.reaped) continue;
+      int status = 0;
+      const pid_t done = waitpid(c.pid, &status, wait ? 0 : WNOHANG);
+      if (done != c.pid) continue;
+      c.reaped = true;
+      if (WIFEXITED(status) && WEXITSTATUS(status) == 0) continue;
+      const std::string log = out_dir_ + "/farm/rank_" + std::to_string(c.rank) + ".log";
+      std::string last, line;
+      std::ifstream f(log);
+      while (std::getline(f, line))
+        if (!line.empty()) last = line;
+      throw std::runtime_error("farm rank " + std::to_string(c.rank) + " (process " + std::to_string(c.pid) + ") " +
+                               (WIFSIGNALED(status) ? "was killed by signal " + std::to_string(WTERMSIG(status))
+                                                    : "exited with status " + std::to_string(WEXITSTATUS(status))) +
+                               "; its log " + log + (last.empty() ? " is empty" : " ends: " + last));
+    }
+  }
+
+ private:
+  struct Child {
+    int rank;
+    pid_t pid;
+    bool reaped;
+  };
+  std::string out_dir_;
+  std::vector<Child> pids_;
+};
+
+/// The run directory's inputs.yaml against these inputs: the same, and the finished DEM
+/// evaluations and calibration logs are reused; others, and the logs go.
+void prepareRunDirectory(const std::string& dir, const soilbin_twin::twin::EvaluationInputs& inputs,
+                         const std::function<void(const std::string&)>& say) {
+  namespace fs = std::filesystem;
+  namespace tw = soilbin_twin::twin;
+  fs::create_directories(dir);
+  const fs::path manifest = fs::path(dir) / "inputs.yaml";
+  if (fs::exists(manifest)) {
+    const auto changed = inputs.changedFrom(tw::EvaluationInputs::load(manifest.string()));
+    if (changed.empty()) {
+      say("resuming in " + dir + ": the same inputs as its last run, finished DEM evaluations are reused");
+    } else {
+      std::string what;
+      for (const auto& c : changed) what += "\n    " + c;
+      say("the inputs differ from the last run in " + dir + ", so none of its DEM evaluations or calibration "
+          "logs are reused:" + what);
+      for (const auto& e : fs::directory_iterator(dir))
+        if (e.path().filename().string().rfind("calibration_log", 0) == 0) fs::remove(e.path());
+    }
+  }
+  inputs.save(manifest.string());
+}
+
 int diagnoseCommand(const std::string& config_path, const std::string& horizontal_bag, const std::string& vertical_bag,
                     const std::string& fusion_path, const std::string& out_dir, bool require_trajectory,
-                    bool plan_only) {
+                    bool plan_only, int processes, const std::vector<std::string>& argv) {
   namespace cmp = soilbin_twin::compare;
   namespace tw = soilbin_twin::twin;
+  // Several processes share the evaluations (--processes, or the ranks of an MPI launcher).
+  tw::FarmMember member = tw::FarmMember::fromEnvironment();
+  if (processes > 1 && member.farmed() && member.source.rfind("SOILBIN_FARM", 0) != 0)
+    throw std::runtime_error("--processes " + std::to_string(processes) + " under a launcher that runs " +
+                             std::to_string(member.size) + " processes already (" + member.source + "): give one of them");
+  if (processes > 1 && !member.farmed() && !plan_only)
+    member = {0, processes, "local " + std::to_string(getpid()) + " " +
+                                std::to_string(std::chrono::system_clock::now().time_since_epoch().count()),
+              "--processes"};
+  if (member.rank > 0) {  // the progress of rank 0 alone on the terminal
+    const std::string log = out_dir + "/farm/rank_" + std::to_string(member.rank) + ".log";
+    std::filesystem::create_directories(out_dir + "/farm");
+    if (!std::freopen(log.c_str(), "w", stdout)) throw std::runtime_error(log + ": cannot write the rank's log");
+    dup2(fileno(stdout), fileno(stderr));
+  }
   auto setup = cmp::DiagnosisSetup::loadFile(config_path, tw::effectRegistryCheck());
   const auto set = tw::PassSetConfig::loadFile(setup.pass_set_file);
   // The catalog's ranges against the engine's stability on the pass set's scenes: a value
@@ -387,30 +497,54 @@ int diagnoseCommand(const std::string& config_path, const std::string& horizonta
   if (!vertical_bag.empty()) bags.push_back(vertical_bag);
   const auto inputs = tw::EvaluationInputs::of(set, bags, setup.compare_file);
   if (plan_only) return printPlan(setup, measured, inputs, out_dir);
-  fs::create_directories(out_dir);
-  const fs::path manifest = fs::path(out_dir) / "inputs.yaml";
-  if (fs::exists(manifest)) {
-    const auto changed = inputs.changedFrom(tw::EvaluationInputs::load(manifest.string()));
-    if (changed.empty()) {
-      say("resuming in " + out_dir + ": the same inputs as its last run, finished DEM evaluations are reused");
-    } else {
-      std::string what;
-      for (const auto& c : changed) what += "\n    " + c;
-      say("the inputs differ from the last run in " + out_dir + ", so none of its DEM evaluations or calibration "
-          "logs are reused:" + what);
-      for (const auto& e : fs::directory_iterator(out_dir))
-        if (e.path().filename().string().rfind("calibration_log", 0) == 0) fs::remove(e.path());
-    }
-  }
-  inputs.save(manifest.string());
+  // rank 0 keeps its outputs in the run directory, the others theirs in farm/rank_<r>/; all
+  // share the evaluations
+  const std::string loop_dir = tw::EvaluationFarm::memberRunDir(out_dir, member.rank);
+  prepareRunDirectory(loop_dir, inputs, say);
+  const std::string evaluations = (fs::path(out_dir) / "evaluations").string();
+  const cmp::TwinRunner dem = tw::demTwinRunner(set, &h, v ? &*v : nullptr, setup.compare.hp_cone_area_m2,
+                                                setup.compare.vp_cone_area_m2, say);
   int reused = 0;
-  const auto twin = tw::cachedTwinRunner(tw::demTwinRunner(set, &h, v ? &*v : nullptr, setup.compare.hp_cone_area_m2,
-                                                           setup.compare.vp_cone_area_m2, say),
-                                         (fs::path(out_dir) / "evaluations").string(), inputs.digest(), &reused);
+  cmp::TwinRunner twin;
+  cmp::LoopSchedule schedule;
+  std::optional<FarmChildren> children;
+  std::optional<tw::EvaluationFarm> farm;
+  if (member.farmed()) {
+    if (member.rank == 0 && processes > 1) children.emplace(argv, member, out_dir);
+    farm.emplace(member, tw::EvaluationCache(evaluations, inputs.digest()), dem, (fs::path(out_dir) / "farm").string(),
+                 [&children] {
+                   if (children) children->check();
+                 });
+    twin = farm->runner();
+    schedule = farm->schedule();
+    // every calibration on its own thread: a member waits on the others' while it runs its own
+    setup.selection.parallel = std::max(setup.selection.parallel, setup.selection.top_k);
+    say("farm: rank " + std::to_string(member.rank) + " of " + std::to_string(member.size) + " (" + member.source +
+        "), evaluations shared in " + evaluations);
+  } else {
+    twin = tw::cachedTwinRunner(dem, evaluations, inputs.digest(), &reused);
+  }
   say("diagnosis of " + horizontal_bag + (vertical_bag.empty() ? "" : " and " + vertical_bag) + " with " + config_path);
-  const auto r = cmp::runDiagnosisLoop(setup, measured, twin, out_dir, say);
-  say("done: " + std::to_string(r.dem_evaluations) + " evaluations of the pass set, " + std::to_string(reused) +
-      " of them answered from the run directory");
+  cmp::LoopResult r;
+  try {
+    r = cmp::runDiagnosisLoop(setup, measured, twin, loop_dir, say, schedule);
+    if (farm) {
+      farm->finished();
+      if (member.rank == 0) farm->waitForOthers();
+      if (children) children->check(true);
+    }
+  } catch (const std::exception& e) {
+    if (farm) farm->failed(e.what());
+    throw;
+  }
+  if (farm) {
+    say("done: " + std::to_string(r.dem_evaluations) + " evaluations of the pass set by " + std::to_string(member.size) +
+        " processes");
+    for (const auto& line : farm->report()) say("  farm " + line);
+  } else {
+    say("done: " + std::to_string(r.dem_evaluations) + " evaluations of the pass set, " + std::to_string(reused) +
+        " of them answered from the run directory");
+  }
   std::printf("\nwhere the baseline fails (resolved residual, v0):\n");
   std::vector<cmp::Metric> worst = r.versions.front().metrics;
   std::sort(worst.begin(), worst.end(), [](const cmp::Metric& a, const cmp::Metric& b) { return std::fabs(a.error) > std::fabs(b.error); });
@@ -512,6 +646,7 @@ int main(int argc, char** argv) {
 
   std::string diag_config, diag_horizontal, diag_vertical, diag_fusion = "config/fusion.yaml", diag_out;
   bool diag_require = false, diag_plan = false;
+  int diag_processes = 1;
   auto* diag_cmd = app.add_subcommand("diagnose", "find the missing effect of the twin, add it, calibrate it");
   diag_cmd->add_option("--config", diag_config, "diagnosis configuration (config/diagnosis/*.yaml)")->required()->check(CLI::ExistingFile);
   diag_cmd->add_option("--horizontal", diag_horizontal, "horizontal (HP + sweep) pass bag")->required()->check(CLI::ExistingFile);
@@ -520,6 +655,10 @@ int main(int argc, char** argv) {
   diag_cmd->add_option("--out", diag_out, "run directory")->required();
   diag_cmd->add_flag("--require-trajectory", diag_require,
                      "stop when the measured trajectory cannot be trusted (default: leave it out and say so)");
+  diag_cmd->add_option("--processes", diag_processes,
+                       "DEM evaluations shared among N processes of this machine (default 1; on a cluster: mpirun -np N "
+                       "soilbin diagnose ...)")
+      ->check(CLI::Range(1, 256));
   diag_cmd->add_flag("--plan", diag_plan,
                      "print the runs it will make and the detectable amplitudes (from --out's earlier evaluations), "
                      "without a DEM step");
@@ -588,7 +727,8 @@ int main(int argc, char** argv) {
       return twinSetCommand(twin_bag, twin_vertical, twin_set, twin_out, model);
     }
     if (cmd == "diagnose")
-      return diagnoseCommand(diag_config, diag_horizontal, diag_vertical, diag_fusion, diag_out, diag_require, diag_plan);
+      return diagnoseCommand(diag_config, diag_horizontal, diag_vertical, diag_fusion, diag_out, diag_require, diag_plan,
+                             diag_processes, std::vector<std::string>(argv, argv + argc));
     if (cmd == "compare") return compareCommand(cmp_bag, cmp_twin, cmp_config, cmp_fusion, cmp_require);
   } catch (const std::exception& e) {
     std::cerr << "soilbin " << cmd << ": " << e.what() << "\n";

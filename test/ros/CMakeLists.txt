@@ -36,6 +36,12 @@ add_test(NAME ros.twin_liggghts_cli_test
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/twin_liggghts_cli_test.sh $<TARGET_FILE:soilbin> ${CMAKE_BINARY_DIR})
 set_tests_properties(ros.twin_liggghts_cli_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 
+# `soilbin diagnose` farmed out: serial, --processes 2 and mpirun -np 2 agree evaluation by
+# evaluation; a killed rank is named and its finished evaluations kept (diagnose_farm_test.sh).
+add_test(NAME cli.diagnose_farm_test
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/diagnose_farm_test.sh $<TARGET_FILE:soilbin> ${CMAKE_BINARY_DIR})
+set_tests_properties(cli.diagnose_farm_test PROPERTIES TIMEOUT 1500)
+
 # Late sensor motion through the whole chain (record_passes.sh runs itself in the namespace),
 # then the fused trajectory against the truth run (chain_fusion_check).
 add_executable(chain_fusion_check chain_fusion_check.cpp)

@@ -29,6 +29,27 @@ void DiagnosisPlan::validate(int min_replicates) const {
   }
 }
 
+std::vector<EnabledEffect> withEffect(std::vector<EnabledEffect> base, const CandidateEffect& c, double value) {
+  for (auto& e : base)
+    if (e.name == c.effect) {
+      e.params[c.parameter] = value;
+      return base;
+    }
+  base.push_back({c.effect, {{c.parameter, value}}});
+  return base;
+}
+
+std::vector<Evaluation> screeningEvaluations(const DiagnosisPlan& plan) {
+  std::vector<Evaluation> out{{plan.enabled, plan.baseline_seed}};
+  for (unsigned s : plan.replicate_seeds) out.push_back({plan.enabled, s});
+  std::vector<unsigned> beds{plan.baseline_seed};  // DiagnosisResult::beds() when no replicate failed
+  beds.insert(beds.end(), plan.replicate_seeds.begin(), plan.replicate_seeds.end());
+  beds.resize(std::min(beds.size(), static_cast<std::size_t>(std::max(plan.fingerprint_beds, 0))));
+  for (const auto& c : plan.candidates)
+    for (unsigned seed : beds) out.push_back({withEffect(plan.enabled, c, c.step), seed});
+  return out;
+}
+
 std::vector<unsigned> DiagnosisResult::beds(int n) const {
   const std::size_t k = std::min(bed_seeds.size(), static_cast<std::size_t>(std::max(n, 0)));
   return {bed_seeds.begin(), bed_seeds.begin() + static_cast<std::ptrdiff_t>(k)};
@@ -53,20 +74,6 @@ ResidualVector meanResidual(const PassSignals& measured, const TwinRunner& twin,
     if (!mean.valid[i]) mean.value[static_cast<Eigen::Index>(i)] = 0.0;
   return mean;
 }
-
-namespace {
-
-std::vector<EnabledEffect> withEffect(std::vector<EnabledEffect> base, const CandidateEffect& c, double value) {
-  for (auto& e : base)
-    if (e.name == c.effect) {
-      e.params[c.parameter] = value;
-      return base;
-    }
-  base.push_back({c.effect, {{c.parameter, value}}});
-  return base;
-}
-
-}  // namespace
 
 double whitenedChi2(const ResidualVector& d, const NoiseFloor& noise) {
   std::vector<Eigen::Index> use;

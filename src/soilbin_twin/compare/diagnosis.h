@@ -16,6 +16,12 @@ namespace soilbin_twin::compare {
 /// on the bed made from `seed`, and returns its signals. May throw for a failed run.
 using TwinRunner = std::function<PassSignals(const std::vector<EnabledEffect>& effects, unsigned seed)>;
 
+/// One twin evaluation: the effects switched on and the bed seed (a TwinRunner's arguments).
+struct Evaluation {
+  std::vector<EnabledEffect> effects;
+  unsigned seed = 0;
+};
+
 /// One candidate of the effect catalog, probed through one parameter.
 struct CandidateEffect {
   std::string effect;     ///< registry name, or kBaseCandidate
@@ -64,6 +70,15 @@ struct DiagnosisResult {
   /// calibrations (DiagnosisPlan::fingerprint_beds, calibration_beds).
   std::vector<unsigned> beds(int n) const;
 };
+
+/// `base` with `c`'s parameter set to `value`: c's effect added, or its parameter changed where
+/// `base` has the effect already.
+std::vector<EnabledEffect> withEffect(std::vector<EnabledEffect> base, const CandidateEffect& c, double value);
+
+/// The evaluations diagnose() makes, in its order, when every run finishes: the baseline, the
+/// replicates, each candidate's fingerprint on the first fingerprint_beds beds. None depends on
+/// another's result, so a farm (twin/evaluation_farm.h) may run them side by side.
+std::vector<Evaluation> screeningEvaluations(const DiagnosisPlan& plan);
 
 /// Baseline → replicates → fingerprints → attribution (attribution.h); failed replicate and
 /// fingerprint runs are reported in `failures` and left out. Progress lines go to

@@ -221,7 +221,8 @@ void saveSelection(const SelectionResult& s, const std::string& path) {
 }  // namespace
 
 LoopResult runDiagnosisLoop(const DiagnosisSetup& setup, const PassSignals& measured, const TwinRunner& twin,
-                            const std::string& run_dir, const std::function<void(const std::string&)>& progress) {
+                            const std::string& run_dir, const std::function<void(const std::string&)>& progress,
+                            const LoopSchedule& schedule) {
   auto say = [&](const std::string& s) {
     if (progress) progress(s);
   };
@@ -251,6 +252,11 @@ LoopResult runDiagnosisLoop(const DiagnosisSetup& setup, const PassSignals& meas
 
   // v0: the baseline and the diagnosis.
   const auto& cfg = setup.compare;
+  if (schedule.screening) {
+    std::vector<Evaluation> screening = screeningEvaluations(setup.plan);
+    for (auto& e : screening) e.effects = setup.withFixed(e.effects);
+    schedule.screening(screening);
+  }
   out.diagnosis = diagnose(measured, memo_twin, setup.plan, cfg, say);
   const PassSignals base = memo_twin(setup.plan.enabled, setup.plan.baseline_seed);
   out.paper.push_back(computePaperMetrics(measured, base, cfg));
@@ -262,6 +268,12 @@ LoopResult runDiagnosisLoop(const DiagnosisSetup& setup, const PassSignals& meas
   ComparisonRecord{"v0", out.paper.back(), resolved0, out.diagnosis.attribution}.save((dir / "comparison" / "v0.yaml").string());
 
   // v1: the effect chosen by calibrated fit, if any.
+  if (schedule.calibrations) {
+    std::vector<std::vector<EnabledEffect>> first;
+    for (const CandidateEffect* c : screenedCandidates(out.diagnosis, setup.plan, setup.selection))
+      first.push_back(setup.withFixed(withEffect(setup.plan.enabled, *c, c->step)));
+    schedule.calibrations(first);
+  }
   out.selection = selectModel(measured, memo_twin, out.diagnosis, setup.plan, cfg, setup.calibrator, setup.selection,
                               dir.string(), say);
   saveSelection(out.selection, (dir / "selection.yaml").string());

@@ -84,13 +84,26 @@ struct LoopResult {
   std::string table;                    ///< the error table, as printed
 };
 
+/// What the loop tells a twin that spreads its evaluations over several processes
+/// (twin/evaluation_farm.h) before each phase; both optional. The effects given are those the
+/// twin will be called with (DiagnosisSetup::withFixed applied).
+struct LoopSchedule {
+  /// The screening's evaluations (screeningEvaluations()): independent, needed next.
+  std::function<void(const std::vector<Evaluation>&)> screening;
+  /// The calibrations about to run side by side, one per screened candidate, each as the
+  /// effects of its first evaluation (the candidate at its step); the values change as the
+  /// calibration goes, the effects and parameters named do not.
+  std::function<void(const std::vector<std::vector<EnabledEffect>>&)> calibrations;
+};
+
 /// Runs the loop and writes `run_dir` (created): ledger.yaml, signals/measured.yaml,
 /// signals/<id>.yaml, comparison/<id>.yaml (v0 with the attribution), selection.yaml (the
 /// calibrated fits and their probabilities), calibration_log_<effect>.yaml (resumable).
 /// `twin` is memoised: the same effects and seed are run once (thread-safe, so the
 /// selection's calibrations may run side by side).
 LoopResult runDiagnosisLoop(const DiagnosisSetup& setup, const PassSignals& measured, const TwinRunner& twin,
-                            const std::string& run_dir, const std::function<void(const std::string&)>& progress = {});
+                            const std::string& run_dir, const std::function<void(const std::string&)>& progress = {},
+                            const LoopSchedule& schedule = {});
 
 /// The error table of the versions: metric | measured | one column per version (error %).
 std::string errorTable(const std::vector<ModelVersion>& versions);

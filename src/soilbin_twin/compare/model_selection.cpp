@@ -43,6 +43,18 @@ std::string oddsText(double o) {
 
 }  // namespace
 
+std::vector<const CandidateEffect*> screenedCandidates(const DiagnosisResult& diagnosis, const DiagnosisPlan& plan,
+                                                       const SelectionConfig& selection) {
+  // the best scores among those that move the twin the right way
+  std::vector<const CandidateEffect*> screened;
+  for (const auto& c : diagnosis.attribution.ranking) {
+    if (!c.helps || !c.detectable || static_cast<int>(screened.size()) >= selection.top_k) continue;
+    for (const auto& p : plan.candidates)
+      if (p.effect == c.effect && p.parameter == c.parameter) screened.push_back(&p);
+  }
+  return screened;
+}
+
 SelectionResult selectModel(const PassSignals& measured, const TwinRunner& twin, const DiagnosisResult& diagnosis,
                             const DiagnosisPlan& plan, const CompareConfig& config, const CalibratorConfig& calibrator,
                             const SelectionConfig& selection, const std::string& log_dir,
@@ -63,13 +75,7 @@ SelectionResult selectModel(const PassSignals& measured, const TwinRunner& twin,
   base.effects = plan.enabled;
   out.models.push_back(base);
 
-  // The screened candidates: the best scores among those that move the twin the right way.
-  std::vector<const CandidateEffect*> screened;
-  for (const auto& c : diagnosis.attribution.ranking) {
-    if (!c.helps || !c.detectable || static_cast<int>(screened.size()) >= selection.top_k) continue;
-    for (const auto& p : plan.candidates)
-      if (p.effect == c.effect && p.parameter == c.parameter) screened.push_back(&p);
-  }
+  const std::vector<const CandidateEffect*> screened = screenedCandidates(diagnosis, plan, selection);
   std::vector<SelectedModel> calibrated(screened.size());
   std::size_t next = 0;
   std::mutex next_mutex;

@@ -84,6 +84,11 @@ struct SelectionResult {
   std::string verdict;                ///< one readable paragraph
 };
 
+/// The candidates selectModel() calibrates, in its order: the best `selection.top_k` of the
+/// score-test ranking among those that move the twin the right way and are detectable.
+std::vector<const CandidateEffect*> screenedCandidates(const DiagnosisResult& diagnosis, const DiagnosisPlan& plan,
+                                                       const SelectionConfig& selection);
+
 /// Calibrates the screened candidates of `diagnosis` (their score-test ranking) and compares
 /// them with the baseline as above. `twin` and `diagnosis` as in calibrateEffect(); the log of
 /// candidate k goes to `log_dir`/calibration_log_<effect>.yaml, or

@@ -2,6 +2,7 @@
 #include "soilbin_twin/twin/evaluation_cache.h"
 
 #include <link.h>
+#include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
 #include <cstdio>
@@ -101,45 +102,64 @@ EvaluationInputs EvaluationInputs::load(const std::string& path) {
   return in;
 }
 
+EvaluationCache::EvaluationCache(std::string dir, std::string inputs_digest)
+    : dir_(std::move(dir)), inputs_digest_(std::move(inputs_digest)), mutex_(std::make_shared<std::mutex>()) {}
+
+std::string EvaluationCache::key(const std::vector<compare::EnabledEffect>& effects, unsigned seed) const {
+  std::ostringstream key;
+  key << "inputs " << inputs_digest_ << " | seed " << seed;
+  char buf[64];
+  for (const auto& e : effects) {
+    key << " | " << e.name;
+    for (const auto& [p, v] : e.params) {
+      std::snprintf(buf, sizeof(buf), "%.17g", v);
+      key << " " << p << "=" << buf;
+    }
+  }
+  return key.str();
+}
+
+std::string EvaluationCache::entryName(const std::string& key) { return core::hex16(core::fnv1a64(key)); }
+
+std::string EvaluationCache::file(const std::string& key) const { return (fs::path(dir_) / (entryName(key) + ".yaml")).string(); }
+
+std::optional<compare::PassSignals> EvaluationCache::find(const std::string& key) const {
+  const std::string path = file(key);
+  std::lock_guard<std::mutex> lock(*mutex_);
+  if (!fs::exists(path)) return std::nullopt;
+  const YAML::Node entry = YAML::LoadFile(path);
+  if (entry["key"].as<std::string>("") != key) return std::nullopt;  // another key with the same hash
+  return compare::PassSignals::fromYaml(YAML::Dump(entry["signals"]), path);
+}
+
+void EvaluationCache::store(const std::string& key, const compare::PassSignals& signals) const {
+  YAML::Emitter e;
+  e << YAML::BeginMap << YAML::Key << "key" << YAML::Value << YAML::DoubleQuoted << key << YAML::Key << "signals"
+    << YAML::Value << YAML::Load(signals.toYaml("evaluation", key, 17)) << YAML::EndMap;
+  const fs::path path = file(key);
+  std::lock_guard<std::mutex> lock(*mutex_);
+  fs::create_directories(dir_);
+  // a unique temporary name per process: several processes of a farm store into one folder
+  const fs::path tmp = path.string() + ".part." + std::to_string(::getpid());
+  {
+    std::ofstream f(tmp);
+    f << e.c_str() << "\n";
+    if (!f) throw std::runtime_error(tmp.string() + ": cannot store the evaluation");
+  }
+  fs::rename(tmp, path);
+}
+
 compare::TwinRunner cachedTwinRunner(compare::TwinRunner twin, const std::string& dir, const std::string& inputs_digest,
                                      int* hits) {
-  auto mutex = std::make_shared<std::mutex>();
-  return [twin = std::move(twin), dir, inputs_digest, hits, mutex](const std::vector<compare::EnabledEffect>& effects,
-                                                                   unsigned seed) {
-    std::ostringstream key;
-    key << "inputs " << inputs_digest << " | seed " << seed;
-    char buf[64];
-    for (const auto& e : effects) {
-      key << " | " << e.name;
-      for (const auto& [p, v] : e.params) {
-        std::snprintf(buf, sizeof(buf), "%.17g", v);
-        key << " " << p << "=" << buf;
-      }
-    }
-    const fs::path file = fs::path(dir) / (core::hex16(core::fnv1a64(key.str())) + ".yaml");
-    {
-      std::lock_guard<std::mutex> lock(*mutex);
-      if (fs::exists(file)) {
-        const YAML::Node entry = YAML::LoadFile(file.string());
-        if (entry["key"].as<std::string>("") == key.str()) {
-          if (hits) ++*hits;
-          return compare::PassSignals::fromYaml(YAML::Dump(entry["signals"]), file.string());
-        }
-      }
+  const EvaluationCache cache(dir, inputs_digest);
+  return [twin = std::move(twin), cache, hits](const std::vector<compare::EnabledEffect>& effects, unsigned seed) {
+    const std::string key = cache.key(effects, seed);
+    if (auto found = cache.find(key)) {
+      if (hits) ++*hits;
+      return *found;
     }
     const compare::PassSignals signals = twin(effects, seed);
-    YAML::Emitter e;
-    e << YAML::BeginMap << YAML::Key << "key" << YAML::Value << YAML::DoubleQuoted << key.str() << YAML::Key
-      << "signals" << YAML::Value << YAML::Load(signals.toYaml("evaluation", key.str(), 17)) << YAML::EndMap;
-    std::lock_guard<std::mutex> lock(*mutex);
-    fs::create_directories(dir);
-    const fs::path tmp = file.string() + ".part";
-    {
-      std::ofstream f(tmp);
-      f << e.c_str() << "\n";
-      if (!f) throw std::runtime_error(tmp.string() + ": cannot store the evaluation");
-    }
-    fs::rename(tmp, file);
+    cache.store(key, signals);
     return signals;
   };
 }

@@ -6,6 +6,9 @@
 /// and a rerun answers from there only when that key matches.
 
 #include <functional>
+#include <memory>
+#include <mutex>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -38,6 +41,28 @@ struct EvaluationInputs {
 /// Digest of the running program and the soilbin libraries it has loaded: a rebuilt engine
 /// never reuses an older engine's evaluations.
 std::string engineDigest();
+
+/// The folder of finished evaluations: one YAML file per (effects, seed) under the inputs
+/// digest, named by the hash of its key and holding the key (a hash collision is a miss).
+/// Written to a temporary name and renamed, so an interrupted write leaves no partial entry
+/// and several processes may share the folder. Copies share one lock (threads of a process).
+class EvaluationCache {
+ public:
+  EvaluationCache(std::string dir, std::string inputs_digest);
+  /// Everything the evaluation depends on, as text: the inputs digest, the seed, each effect
+  /// with its parameters (17 significant digits).
+  std::string key(const std::vector<compare::EnabledEffect>& effects, unsigned seed) const;
+  /// The entry's file name without the folder and extension (16 hex digits).
+  static std::string entryName(const std::string& key);
+  std::string file(const std::string& key) const;
+  std::optional<compare::PassSignals> find(const std::string& key) const;
+  void store(const std::string& key, const compare::PassSignals& signals) const;
+  const std::string& dir() const { return dir_; }
+
+ private:
+  std::string dir_, inputs_digest_;
+  std::shared_ptr<std::mutex> mutex_;
+};
 
 /// A TwinRunner that answers (effects, seed) from `dir` when an evaluation with the same
 /// inputs digest ran before, and stores every evaluation it runs there (one YAML file each,
