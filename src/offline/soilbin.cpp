@@ -216,14 +216,19 @@ int twinCommand(const std::string& bag, const std::string& scenario, const std::
 /// it here with `ranks` MPI ranks unless `deck_only`; or, with `collect`, takes a folder that
 /// ran elsewhere. Either way the outputs become the force table in the job folder and the run
 /// record (truth-run format, as the DEM twin's) at `out`, by twin::collectLiggghtsJob().
+/// With `bed` "ours", LIGGGHTS starts from our replay's bed (twin::liggghtsBedOf()) instead of
+/// its own deposition: both engines then start from the same particles.
 int twinLiggghtsCommand(const std::string& bag, const std::string& scenario, const std::string& job_dir, int ranks,
-                        int64_t wall_time_s, bool deck_only, bool collect, const std::string& out) {
+                        int64_t wall_time_s, bool deck_only, bool collect, const std::string& bed_source,
+                        const std::string& out) {
   namespace tw = soilbin_twin::twin;
   const auto config = tw::TwinConfig::loadFile(scenario);
   const PassRecord rec = soilbin_twin::bridge::readPassBag(bag);
+  std::optional<tw::LiggghtsBed> bed;
+  if (bed_source == "ours") bed = tw::liggghtsBedOf(config);
   double wall_s = -1.0;
   if (!collect) {
-    const auto deck = tw::writeLiggghtsScenarioJob(config, rec, job_dir, ranks, wall_time_s);
+    const auto deck = tw::writeLiggghtsScenarioJob(config, rec, job_dir, ranks, wall_time_s, bed);
     std::fprintf(stderr, "soilbin twin: LIGGGHTS job %s for %s with %s: %d spheres, %lld tool steps of %.4g s (mapping.txt)\n",
                  job_dir.c_str(), bag.c_str(), scenario.c_str(), deck.particle_count, static_cast<long long>(deck.tool_steps),
                  deck.time_step_s);
@@ -235,7 +240,7 @@ int twinLiggghtsCommand(const std::string& bag, const std::string& scenario, con
     }
     wall_s = tw::runLiggghts(job_dir, ranks).wall_s;
   }
-  const auto c = tw::collectLiggghtsJob(config, rec, job_dir);
+  const auto c = tw::collectLiggghtsJob(config, rec, job_dir, bed);
   c.record.save(out);
   char how[128];
   std::snprintf(how, sizeof how, "LIGGGHTS at %d rank%s, %.1f s wall", ranks, ranks == 1 ? "" : "s", wall_s);
@@ -633,6 +638,11 @@ int main(int argc, char** argv) {
   twin_cmd->add_option("--engine", twin_engine, "dem (ours) or liggghts (LIGGGHTS-PUBLIC as a separate process, with --scenario)")
       ->capture_default_str()->check(CLI::IsMember({"dem", "liggghts"}));
   twin_cmd->add_option("--job-dir", twin_job_dir, "LIGGGHTS job folder to write (deck, tool STL, mapping.txt, outputs)");
+  std::string twin_bed = "liggghts";
+  auto* bed_opt = twin_cmd->add_option("--bed", twin_bed,
+                                       "with --engine liggghts: the bed LIGGGHTS starts from: liggghts (its own deposition of "
+                                       "the scene's box) or ours (our replay's bed, the same particles)")
+                      ->check(CLI::IsMember({"liggghts", "ours"}));
   auto* ranks_opt = twin_cmd->add_option("--ranks", twin_ranks, "MPI ranks of the LIGGGHTS run and of job.slurm (1: no mpirun)")
                         ->capture_default_str()->check(CLI::Range(1, 4096));
   auto* deck_only_opt = twin_cmd->add_flag("--deck-only", twin_deck_only, "with --engine liggghts: write the job folder, do not run it");
@@ -709,11 +719,11 @@ int main(int argc, char** argv) {
         }
         if (!twin_deck_only && twin_out.empty()) throw std::runtime_error("twin --engine liggghts: give --out RUN.yaml (or --deck-only)");
         if (!twin_deck_only) checkOutputFile(twin_out);
-        return twinLiggghtsCommand(twin_bag, twin_scenario, twin_job_dir, twin_ranks, wall_time_s, twin_deck_only, twin_collect,
+        return twinLiggghtsCommand(twin_bag, twin_scenario, twin_job_dir, twin_ranks, wall_time_s, twin_deck_only, twin_collect, twin_bed,
                                    twin_out);
       }
-      if (!twin_job_dir.empty() || twin_deck_only || *collect_opt || *wall_time_opt)
-        throw std::runtime_error("twin: --job-dir, --deck-only, --collect and --wall-time go with --engine liggghts");
+      if (!twin_job_dir.empty() || twin_deck_only || *collect_opt || *wall_time_opt || *bed_opt)
+        throw std::runtime_error("twin: --job-dir, --deck-only, --collect, --wall-time and --bed go with --engine liggghts");
       if (twin_out.empty()) throw std::runtime_error("twin: --out RUN.yaml is required");
       checkOutputFile(twin_out);
       if (twin_set.empty()) {

@@ -49,7 +49,7 @@ expect_error hp_sensor "set_small_hp.yaml: key 'twin.place_sensor' = 'true' is r
   "$BAG" --scenario "$SRC/config/twin/set_small_hp.yaml" --engine liggghts --job-dir "$WORK/hp" --deck-only
 expect_error set "give --scenario TWIN.yaml" "$BAG" --set "$SRC/config/twin/pass_set_small.yaml" --engine liggghts --job-dir "$WORK/set" --out "$WORK/x.yaml"
 expect_error no_job_dir "give --job-dir DIR" "$BAG" --scenario "$SRC/config/twin/set_small_sweep.yaml" --engine liggghts --out "$WORK/x.yaml"
-expect_error job_dir_dem "--job-dir, --deck-only, --collect and --wall-time go with --engine liggghts" \
+expect_error job_dir_dem "--job-dir, --deck-only, --collect, --wall-time and --bed go with --engine liggghts" \
   "$BAG" --scenario "$SRC/config/twin/set_small_sweep.yaml" --job-dir "$WORK/x" --out "$WORK/x.yaml"
 
 command -v liggghts > /dev/null && command -v mpirun > /dev/null || { echo "SKIP: liggghts or mpirun not installed"; exit 77; }

@@ -124,7 +124,7 @@ class DeckBuilder {
     mapEffects();
     deck_.time_step_s = dem::sceneTimeStep(sc_);
     deck_.deposition_time_step_s = deck_.time_step_s * sc_.bed.deposition_time_step_factor;
-    deck_.particle_count = dem::bedParticleCount(sc_.bed);
+    deck_.particle_count = job_.bed ? static_cast<int>(job_.bed->position_m.size()) : dem::bedParticleCount(sc_.bed);
     deck_.tool_steps = std::max<int64_t>(1, std::llround(job_.tool_time_s / deck_.time_step_s));
     const int nevery = std::max(1, static_cast<int>(std::lround(job_.force_period_s / deck_.time_step_s / 10.0)));
     deck_.force_every_steps = 10 * nevery;
@@ -506,7 +506,8 @@ class DeckBuilder {
     // prime from 10 007 + 1000 s: every prime gap below 2^31 is under 300, so seeds that differ
     // (modulo 2e6) start distinct chains; consecutive seeds used to share one prime, and one bed.
     uint64_t seed = nextPrime(10007 + (b.seed % 2000000ull) * 1000ull);
-    o_ << "\n# ---- bed: " << deck_.particle_count << " spheres of " << soil.name << ", deposited and settled\n"
+    o_ << "\n# ---- bed: " << deck_.particle_count << " spheres of " << soil.name
+       << (job_.bed ? ", ours, at rest\n" : ", deposited and settled\n")
        << "timestep      " << num(deck_.deposition_time_step_s) << "   # deposition: " << num(b.deposition_time_step_factor)
        << " x the tool-phase step\n";
     if (g.norm() > 0) o_ << "fix gravi all gravity " << num(g.norm()) << " vector " << vec(g.normalized()) << "\n";
@@ -515,6 +516,10 @@ class DeckBuilder {
     for (auto& p : planes) {
       const std::string where = p[1] ? p[1] : (std::string(p[0]) == "wx1" ? x1 : y1);
       o_ << "fix " << p[0] << " all wall/gran " << wall_model_ << " primitive type 2 " << where << "\n";
+    }
+    if (job_.bed) {
+      writeOurBed(soil);
+      return;
     }
     const auto r = radii();
     std::string dist;
@@ -535,16 +540,7 @@ class DeckBuilder {
        << "variable vmag atom sqrt(vx*vx+vy*vy+vz*vz)\ncompute vmax all reduce max v_vmag\n"
        << "thermo_style custom step atoms ke c_vmax cpu\n" << kThermoModify << "thermo 1000\n"
        << "run 1\nunfix ins\n";
-    const int64_t check = std::max<int64_t>(1, std::llround(b.settle_check_interval_s / deck_.deposition_time_step_s));
-    const int64_t checks = std::max<int64_t>(1, std::llround(b.settle_max_time_s / b.settle_check_interval_s));
-    deck_.deposition_max_steps = 1 + checks * check;
-    o_ << "# settle: every " << num(b.settle_check_interval_s) << " s until every particle is slower than "
-       << num(b.settle_max_speed_mps) << " m/s, at most " << num(b.settle_max_time_s) << " s\n"
-       << "variable settle_i loop " << checks << "\nlabel settle\nrun " << check << "\n"
-       << "variable vmax_now equal c_vmax\n"
-       << "if \"${vmax_now} < " << num(b.settle_max_speed_mps) << "\" then \"jump SELF settled\"\n"
-       << "next settle_i\njump SELF settle\nlabel settled\n"
-       << "print \"soilbin settled: max speed ${vmax_now} m/s\"\n";
+    writeSettling(1);
     map("bed.particle_count / fill_height_m", "insert/pack particles_in_region", deck_.particle_count, deck_.particle_count,
         "same count; random sequential insertion of our seed's prime, a different bed of the same statistics");
     map("bed.radius_min_m .. radius_max_m (uniform)", "particletemplate/sphere x " + std::to_string(kRadiusClasses), b.radius_min_m, r.front(),
@@ -553,6 +549,51 @@ class DeckBuilder {
     map("dem.time_step_s (or fraction of Rayleigh)", "timestep", deck_.time_step_s, deck_.time_step_s, "same; deposition x deposition_time_step_factor");
     map("bed.settle_max_speed_mps", "if c_vmax < ... jump", b.settle_max_speed_mps, b.settle_max_speed_mps, "same check, every settle_check_interval_s");
     map("dem.gravity_m_per_s2", "fix gravity", g.norm(), g.norm(), "same");
+  }
+
+  /// The settling loop: every settle_check_interval_s until every particle is slower than
+  /// settle_max_speed_mps, at most settle_max_time_s; `steps_before` ran since the start.
+  void writeSettling(int64_t steps_before) {
+    const auto& b = sc_.bed;
+    const int64_t check = std::max<int64_t>(1, std::llround(b.settle_check_interval_s / deck_.deposition_time_step_s));
+    const int64_t checks = std::max<int64_t>(1, std::llround(b.settle_max_time_s / b.settle_check_interval_s));
+    deck_.deposition_max_steps = steps_before + checks * check;
+    o_ << "# settle: every " << num(b.settle_check_interval_s) << " s until every particle is slower than "
+       << num(b.settle_max_speed_mps) << " m/s, at most " << num(b.settle_max_time_s) << " s\n"
+       << "variable settle_i loop " << checks << "\nlabel settle\nrun " << check << "\n"
+       << "variable vmax_now equal c_vmax\n"
+       << "if \"${vmax_now} < " << num(b.settle_max_speed_mps) << "\" then \"jump SELF settled\"\n"
+       << "next settle_i\njump SELF settle\nlabel settled\n"
+       << "print \"soilbin settled: max speed ${vmax_now} m/s\"\n";
+  }
+
+  /// Our bed's spheres, one create_atoms and one set per sphere (bed_atoms.in), at rest and
+  /// without their contact history (no engine can take the other's), then settled as a
+  /// deposited bed is: the contacts that start afresh on the loading branch of the hysteretic
+  /// spring push the packing apart a little until it rests again.
+  void writeOurBed(const dem::Material& soil) {
+    const LiggghtsBed& bed = *job_.bed;
+    const auto& b = sc_.bed;
+    if (bed.radius_m.size() != bed.position_m.size())
+      throw std::invalid_argument("LIGGGHTS deck: our bed has " + std::to_string(bed.position_m.size()) + " positions and " +
+                                  std::to_string(bed.radius_m.size()) + " radii");
+    std::ostringstream atoms;
+    atoms << "# " << bed.position_m.size() << " spheres of " << soil.name << ": " << bed.source << "\n";
+    for (size_t i = 0; i < bed.position_m.size(); ++i)
+      atoms << "create_atoms 1 single " << vec(bed.position_m[i]) << " units box\nset atom " << i + 1 << " diameter "
+            << num(2.0 * bed.radius_m[i]) << " density " << num(soil.density_kg_per_m3) << "\n";
+    deck_.files[LiggghtsDeck::kBedAtoms] = atoms.str();
+    o_ << "# " << bed.source << ", exported from soilbin's engine (" << LiggghtsDeck::kBedAtoms << ")\n"
+       << "include " << LiggghtsDeck::kBedAtoms << "\n"
+       << "fix integr all nve/sphere\n"
+       << "variable vmag atom sqrt(vx*vx+vy*vy+vz*vz)\ncompute vmax all reduce max v_vmag\n"
+       << "thermo_style custom step atoms ke c_vmax cpu\n" << kThermoModify << "thermo 1000\n";
+    writeSettling(0);
+    map("bed (ours exported)", "create_atoms single + set diameter density", deck_.particle_count, deck_.particle_count,
+        "the same spheres at the same places, at rest, without contact history, then settled: " + bed.source);
+    map("bed.settle_max_speed_mps", "if c_vmax < ... jump", b.settle_max_speed_mps, b.settle_max_speed_mps, "same check, every settle_check_interval_s");
+    map("materials." + soil.name + ".density_kg_per_m3", "set density", soil.density_kg_per_m3, soil.density_kg_per_m3, "same");
+    map("dem.gravity_m_per_s2", "fix gravity", sc_.simulation.gravity_m_per_s2.norm(), sc_.simulation.gravity_m_per_s2.norm(), "same");
   }
 
   /// The surface as dem::measureBed defines it: the mean of the column tops (z + r) on a grid
@@ -855,7 +896,7 @@ std::vector<std::string> LiggghtsMotion::validate() const {
 LiggghtsDeck makeLiggghtsDeck(const LiggghtsJob& job) { return DeckBuilder(job).build(); }
 
 bool LiggghtsDeck::isLiggghtsInput(const std::string& file) {
-  return file == kInput || (file.size() > 4 && file.compare(file.size() - 4, 4, ".stl") == 0);
+  return file == kInput || file == kBedAtoms || (file.size() > 4 && file.compare(file.size() - 4, 4, ".stl") == 0);
 }
 
 std::string liggghtsArguments() {

@@ -18,6 +18,7 @@
 
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -63,6 +64,17 @@ struct LiggghtsTool {
   std::string material;           ///< empty: the bed's wall_material
 };
 
+/// Our bed to start LIGGGHTS from instead of its own insertion (issue 16 item 3: both engines
+/// from the same particles): the spheres of the scene's particle material, box frame, as our
+/// bed cache holds them (liggghtsBedOf(), liggghts_scenario.h). The deck creates them at rest,
+/// settles them, measures the surface and clears the tool's place as after its own deposition.
+struct LiggghtsBed {
+  std::vector<Eigen::Vector3d> position_m;
+  std::vector<double> radius_m;
+  double our_surface_m = 0.0;  ///< its surface in our engine (dem::measureBed), for comparison
+  std::string source;          ///< what it is, for the deck's comments (e.g. "soilbin bed, seed 1001")
+};
+
 /// What to write: a scene, its tools and the run plan.
 struct LiggghtsJob {
   dem::SceneConfig scene;
@@ -72,6 +84,9 @@ struct LiggghtsJob {
   /// evaluated by the deck), e.g. -0.065 for an HP tip 65 mm deep.
   Eigen::Vector3d tool_start_m = Eigen::Vector3d::Zero();
   LiggghtsMotion motion;
+  /// Set: LIGGGHTS starts from these spheres (`bed_atoms.in`, create_atoms) instead of inserting
+  /// its own; empty: it deposits its own bed of the scene.
+  std::optional<LiggghtsBed> bed;
   double tool_time_s = 0.1;        ///< duration of the tool phase [s]
   /// Force rows: every force_period_s the mean of 10 samples (fix ave/time 10 N/10 N) [s].
   double force_period_s = 0.001;
@@ -111,6 +126,7 @@ struct LiggghtsDeck {
   double characteristic_velocity_mps = 0.0;   ///< LIGGGHTS hooke's V (see mapping)
   std::vector<double> youngs_modulus_pa;      ///< youngsModulus of each atom type (geometry: derived)
   static constexpr const char* kInput = "in.scene";
+  static constexpr const char* kBedAtoms = "bed_atoms.in";  ///< our bed's spheres, with LiggghtsJob::bed
   static constexpr const char* kForceFile = "force_tool.txt";
   static constexpr const char* kDumpFile = "dump_particles.txt";
   static constexpr const char* kLogFile = "log.liggghts";

@@ -145,4 +145,14 @@ std::string liggghtsForceCsv(const std::vector<LiggghtsForceRow>& rows) {
   return o.str();
 }
 
+std::optional<double> liggghtsSettledSurface(const std::string& job_dir) {
+  std::ifstream log(std::filesystem::path(job_dir) / LiggghtsDeck::kLogFile);
+  const std::string tag = "soilbin surface_m ";
+  std::string line;
+  std::optional<double> surface_m;
+  while (std::getline(log, line))
+    if (line.rfind(tag, 0) == 0) surface_m = std::stod(line.substr(tag.size()));
+  return surface_m;
+}
+
 }  // namespace soilbin_twin::twin

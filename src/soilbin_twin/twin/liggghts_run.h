@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <stdexcept>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -51,6 +52,10 @@ std::vector<LiggghtsForceRow> readLiggghtsForce(const std::string& path);
 /// reported an ERROR, the log lacks the deck's last line (LiggghtsDeck::kDoneLine) or the
 /// force file has other than `expected_rows` rows (LiggghtsDeck::forceRows()).
 std::vector<LiggghtsForceRow> readFinishedLiggghtsRun(const std::string& job_dir, int64_t expected_rows);
+
+/// The settled bed's surface the deck measured (its "soilbin surface_m" log line) [m]; empty
+/// when the log of `job_dir` has no such line.
+std::optional<double> liggghtsSettledSurface(const std::string& job_dir);
 
 /// The rows as CSV: `t_s,x_ref_m,fx_n,fy_n,fz_n`.
 std::string liggghtsForceCsv(const std::vector<LiggghtsForceRow>& rows);

@@ -6,12 +6,16 @@
 #include <fstream>
 #include <sstream>
 
+#include "soilbin_twin/core/digest.h"
+#include "soilbin_twin/core/yaml_config.h"
+#include "soilbin_twin/dem/bed_builder.h"
 #include "soilbin_twin/twin/liggghts_job_inputs.h"
 #include "soilbin_twin/twin/twin_replay.h"
 
 namespace soilbin_twin::twin {
 
-LiggghtsJob liggghtsJobForPass(const TwinConfig& config, const core::PassRecord& measured) {
+LiggghtsJob liggghtsJobForPass(const TwinConfig& config, const core::PassRecord& measured,
+                               const std::optional<LiggghtsBed>& bed) {
   if (config.tool == "vp")
     throw LiggghtsRefusal(config.source, "twin.tool", "vp", "the vertical penetrometer's pushes are not mapped yet (hp and sweep are)");
   LiggghtsJob job;
@@ -43,7 +47,33 @@ LiggghtsJob liggghtsJobForPass(const TwinConfig& config, const core::PassRecord&
   job.tool_time_s = crossing.t_leave_s - crossing.t_enter_s;
   job.force_period_s = config.output_period_s;
   job.dump_period_s = 10 * config.output_period_s;
+  job.bed = bed;
   return job;
+}
+
+LiggghtsBed liggghtsBedOf(const TwinConfig& config, std::optional<unsigned> seed) {
+  dem::SceneConfig scene = dem::loadSceneConfig(config.scene_file);
+  if (seed) scene.bed.seed = *seed;
+  scene.effects.clear();  // the bed is deposited without effects, as the replay's (pass_set.cpp)
+  std::filesystem::create_directories(config.bed_cache_dir);
+  dem::BedReport report;
+  const auto sim = dem::loadOrDepositBed(scene, config.bed_cache_dir, &report);
+  if (sim->clumpCount() > 0)
+    throw LiggghtsRefusal(config.scene_file, "bed", "ours", "it holds " + std::to_string(sim->clumpCount()) +
+                                                             " clumps (paper_clump soil): fix multisphere is not mapped");
+  const int soil = scene.materials.index(scene.bed.particle_material);
+  LiggghtsBed bed;
+  for (int i = 0; i < sim->sphereCount(); ++i) {
+    const auto k = static_cast<size_t>(i);
+    if (sim->sphereMaterials()[k] != soil)
+      throw LiggghtsRefusal(config.scene_file, "bed", "ours", "sphere " + std::to_string(i) + " is not of the particle material");
+    bed.position_m.push_back(sim->positions()[k]);
+    bed.radius_m.push_back(sim->radii()[k]);
+  }
+  bed.our_surface_m = report.surface_height_m;
+  bed.source = "soilbin bed of " + config.scene_file + ", seed " + std::to_string(scene.bed.seed) + ", " +
+               std::to_string(bed.position_m.size()) + " spheres, surface " + core::formatNumber(report.surface_height_m) + " m";
+  return bed;
 }
 
 namespace {
@@ -66,6 +96,20 @@ std::string deckDifference(const LiggghtsDeck& deck, const std::string& dir) {
   return "";
 }
 
+/// The job's inputs: the scenario's files and the pass, and our bed when the deck starts from it
+/// (its digest: of the positions and radii, 17 significant digits).
+LiggghtsJobInputs jobInputs(const TwinConfig& config, const core::PassRecord& measured, const std::optional<LiggghtsBed>& bed) {
+  LiggghtsJobInputs inputs = LiggghtsJobInputs::of(config, measured);
+  if (bed) {
+    std::ostringstream text;
+    text.precision(17);
+    for (size_t i = 0; i < bed->position_m.size(); ++i)
+      text << bed->position_m[i].transpose() << " " << bed->radius_m[i] << "\n";
+    inputs.parts.push_back({"bed", "ours (" + std::string(LiggghtsDeck::kBedAtoms) + ")", core::hex16(core::fnv1a64(text.str()))});
+  }
+  return inputs;
+}
+
 std::string lines(const std::vector<std::string>& items) {
   std::string out;
   for (const auto& i : items) out += "\n  " + i;
@@ -75,12 +119,12 @@ std::string lines(const std::vector<std::string>& items) {
 }  // namespace
 
 LiggghtsDeck writeLiggghtsScenarioJob(const TwinConfig& config, const core::PassRecord& measured, const std::string& dir,
-                                      int ranks, int64_t wall_time_s) {
-  LiggghtsJob job = liggghtsJobForPass(config, measured);
+                                      int ranks, int64_t wall_time_s, const std::optional<LiggghtsBed>& bed) {
+  LiggghtsJob job = liggghtsJobForPass(config, measured, bed);
   job.ranks = ranks;
   job.wall_time_s = wall_time_s;
   const LiggghtsDeck deck = makeLiggghtsDeck(job);
-  const LiggghtsJobInputs inputs = LiggghtsJobInputs::of(config, measured);
+  const LiggghtsJobInputs inputs = jobInputs(config, measured, bed);
   // the outputs of an earlier run stay only beside the deck they came from
   const fs::path manifest = fs::path(dir) / LiggghtsJobInputs::kFile;
   if (fs::exists(fs::path(dir) / LiggghtsDeck::kForceFile) || fs::exists(fs::path(dir) / LiggghtsDeck::kLogFile)) {
@@ -98,10 +142,11 @@ LiggghtsDeck writeLiggghtsScenarioJob(const TwinConfig& config, const core::Pass
   return deck;
 }
 
-LiggghtsCollected collectLiggghtsJob(const TwinConfig& config, const core::PassRecord& measured, const std::string& dir) {
+LiggghtsCollected collectLiggghtsJob(const TwinConfig& config, const core::PassRecord& measured, const std::string& dir,
+                                     const std::optional<LiggghtsBed>& bed) {
   if (!fs::is_directory(dir)) throw LiggghtsRunError(dir + ": no such job folder");
   const std::string manifest = (fs::path(dir) / LiggghtsJobInputs::kFile).string();
-  const LiggghtsJobInputs inputs = LiggghtsJobInputs::of(config, measured);
+  const LiggghtsJobInputs inputs = jobInputs(config, measured, bed);
   LiggghtsJobInputs written;
   try {
     written = LiggghtsJobInputs::load(manifest);
@@ -112,13 +157,14 @@ LiggghtsCollected collectLiggghtsJob(const TwinConfig& config, const core::PassR
   if (!differ.empty())
     throw LiggghtsJobMismatch(manifest + ": the job folder was written for other inputs than " + config.source + " and " +
                               measured.source + "; nothing is collected:" + lines(differ));
-  const LiggghtsDeck deck = makeLiggghtsDeck(liggghtsJobForPass(config, measured));
+  const LiggghtsDeck deck = makeLiggghtsDeck(liggghtsJobForPass(config, measured, bed));
   const std::string d = deckDifference(deck, dir);
   if (!d.empty()) throw LiggghtsJobMismatch(d + "; nothing is collected");
   LiggghtsCollected c;
   c.rows = readFinishedLiggghtsRun(dir, deck.forceRows());
   c.record = liggghtsRunRecord(config, measured, deck, c.rows);
   c.log_path = (fs::path(dir) / LiggghtsDeck::kLogFile).string();
+  if (const auto surface_m = liggghtsSettledSurface(dir)) c.record.metadata["bed_surface_m"] = *surface_m;
   c.force_table_path = (fs::path(dir) / "force_tool.csv").string();
   std::ofstream f(c.force_table_path);
   f << liggghtsForceCsv(c.rows);

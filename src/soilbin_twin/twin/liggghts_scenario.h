@@ -8,6 +8,7 @@
 /// job folder written with the inputs it came from, and brought back from there, run here or on a
 /// cluster, as a run record.
 
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -22,14 +23,24 @@ namespace soilbin_twin::twin {
 
 /// Throws LiggghtsRefusal for what the deck cannot replay (tool: vp, the buried sensor) and
 /// std::runtime_error when the pass does not cross the box. The job's name is the scenario
-/// file's stem; its batch script runs at 1 rank with the default time limit.
-LiggghtsJob liggghtsJobForPass(const TwinConfig& config, const core::PassRecord& measured);
+/// file's stem; its batch script runs at 1 rank with the default time limit. With `bed`,
+/// LIGGGHTS starts from it (LiggghtsJob::bed) instead of depositing its own.
+LiggghtsJob liggghtsJobForPass(const TwinConfig& config, const core::PassRecord& measured,
+                               const std::optional<LiggghtsBed>& bed = std::nullopt);
+
+/// Our bed of the scenario's scene (of `seed`, or of the scene's own), loaded from the bed cache
+/// or deposited there, as the replay loads it, for LiggghtsJob::bed: both engines then start
+/// from the same particles. Throws LiggghtsRefusal when it holds clumps (paper_clump soil),
+/// which the deck does not map. The buried sensor is placed later, by the replay.
+LiggghtsBed liggghtsBedOf(const TwinConfig& config, std::optional<unsigned> seed = std::nullopt);
 
 /// The job folder of the scenario and pass in `dir`: the deck of liggghtsJobForPass() with
 /// job.slurm for `ranks` MPI ranks and `wall_time_s` (0: the default), README.txt, and
 /// LiggghtsJobInputs::kFile. Returns the deck.
+/// With `bed`, the deck starts from it, and job_inputs.yaml lists it as the input "bed".
 LiggghtsDeck writeLiggghtsScenarioJob(const TwinConfig& config, const core::PassRecord& measured, const std::string& dir,
-                                      int ranks = 1, int64_t wall_time_s = 0);
+                                      int ranks = 1, int64_t wall_time_s = 0,
+                                      const std::optional<LiggghtsBed>& bed = std::nullopt);
 
 /// A job folder that was written for other inputs, or whose deck was changed since.
 class LiggghtsJobMismatch : public std::runtime_error {
@@ -51,7 +62,9 @@ struct LiggghtsCollected {
 /// from these inputs (each difference listed) or its deck or meshes differ from the ones these
 /// inputs give, and LiggghtsRunError (readFinishedLiggghtsRun) when an output is missing or
 /// incomplete. Then writes force_tool.csv there; nothing else in the folder is touched.
-LiggghtsCollected collectLiggghtsJob(const TwinConfig& config, const core::PassRecord& measured, const std::string& dir);
+/// `bed` as the folder was written with (a folder written with our bed is collected with it).
+LiggghtsCollected collectLiggghtsJob(const TwinConfig& config, const core::PassRecord& measured, const std::string& dir,
+                                     const std::optional<LiggghtsBed>& bed = std::nullopt);
 
 /// The force rows of that job's run as a run record in the truth-run format, as
 /// TwinReplay::record() writes one (without the sensor): x_m the cart's bin x (the entry x plus

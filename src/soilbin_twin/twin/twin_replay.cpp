@@ -410,6 +410,7 @@ core::TruthRun TwinReplay::record() const {
   run.description = "DEM twin of " + measured_.source + " with " + config_.source;
   run.tool_depth_m = tool_depth_m_;
   run.metadata["bulk_density_kg_per_m3"] = bed_.bulk_density_kg_per_m3;
+  run.metadata["bed_surface_m"] = bed_.surface_height_m;
   run.metadata["core_bulk_density_kg_per_m3"] = bed_.core_bulk_density_kg_per_m3;
   run.metadata["coordination_number"] = bed_.coordination_number;
   run.metadata["spheres"] = bed_.spheres;

@@ -28,6 +28,7 @@
 #include "soilbin_twin/twin/liggghts_job_inputs.h"
 #include "soilbin_twin/twin/liggghts_run.h"
 #include "soilbin_twin/twin/liggghts_scenario.h"
+#include "soilbin_twin/twin/twin_replay.h"
 #include "twin_test_passes.h"
 
 namespace soilbin_twin::twin {
@@ -519,6 +520,50 @@ TEST(LiggghtsDeck, ForceRowsBecomeARunRecordInTheBinFrame) {
   EXPECT_EQ(f, (std::vector<double>{0.0, 2.0, 5.0}));
 }
 
+TEST(LiggghtsDeck, OurBedBecomesCreateAtomsAndAnInputOfTheJob) {
+  const TwinConfig config = TwinConfig::loadFile("test/data/twin/liggghts/deck_hp.yaml");
+  const core::PassRecord pass = test::horizontalPass("hp", 0.3);
+  const LiggghtsBed bed = liggghtsBedOf(config, 1001u);
+  ASSERT_EQ(bed.position_m.size(), 200u);  // the scene's bed as our cache holds it: the tools' place not yet cleared
+  EXPECT_GT(bed.our_surface_m, 0.05);
+  const LiggghtsDeck deck = makeLiggghtsDeck(liggghtsJobForPass(config, pass, bed));
+  EXPECT_EQ(deck.particle_count, 200);
+  const std::string& in = deck.files.at(LiggghtsDeck::kInput);
+  EXPECT_NE(in.find("\ninclude bed_atoms.in\n"), std::string::npos);
+  EXPECT_EQ(in.find("insert/pack"), std::string::npos) << "our bed, not LIGGGHTS' insertion";
+  EXPECT_NE(in.find("label settled\n"), std::string::npos) << "the fresh contacts settle first";
+  EXPECT_NE(in.find("delete_atoms region tool_hole\n"), std::string::npos) << "the tool's place cleared as after a deposition";
+  // one create_atoms and one set per sphere, at our positions and diameters
+  const std::string& atoms = deck.files.at(LiggghtsDeck::kBedAtoms);
+  const auto create = lines(atoms, "create_atoms 1 single ");
+  const auto set = lines(atoms, "set atom ");
+  ASSERT_EQ(create.size(), 200u);
+  ASSERT_EQ(set.size(), 200u);
+  for (size_t i = 0; i < create.size(); i += 37) {
+    std::istringstream c(create[i].substr(22)), d(set[i]);
+    double x, y, z, diameter, density;
+    std::string w1, w2, w3, w4;
+    int id;
+    c >> x >> y >> z;
+    d >> w1 >> w2 >> id >> w3 >> diameter >> w4 >> density;
+    EXPECT_EQ(id, static_cast<int>(i) + 1);
+    EXPECT_NEAR((Eigen::Vector3d(x, y, z) - bed.position_m[i]).norm(), 0.0, 1e-9) << "sphere " << i;
+    EXPECT_NEAR(diameter, 2.0 * bed.radius_m[i], 1e-11) << "sphere " << i;
+    EXPECT_DOUBLE_EQ(density, 2900.0);
+  }
+  // the bed is one of the job's inputs: a folder written with it is not collected without it
+  const fs::path dir = freshDir("our_bed");
+  writeLiggghtsScenarioJob(config, pass, dir.string(), 1, 0, bed);
+  EXPECT_TRUE(fs::is_regular_file(dir / LiggghtsDeck::kBedAtoms));
+  try {
+    collectLiggghtsJob(config, pass, dir.string());
+    ADD_FAILURE() << "collected without our bed";
+  } catch (const LiggghtsJobMismatch& e) {
+    EXPECT_NE(std::string(e.what()).find("bed: written for ours (bed_atoms.in), none is given now"), std::string::npos) << e.what();
+  }
+  removeDir(dir);
+}
+
 TEST(LiggghtsDeck, CharacteristicVelocityOfTheBenchmarkDecks) {
   // bench/dem/liggghts/in.materials: V = 0.0452 m/s gives k1 = 1.75e5 N/m between two 7 mm spheres
   const double r = 0.007, m = 2900.0 * 4.0 / 3.0 * M_PI * r * r * r, y = 2.1e9 / (2.0 * (1.0 - 0.16));
@@ -592,6 +637,57 @@ TEST(LiggghtsRun, CapillaryCohesionLoosensTheDepositedBedOnEverySeed) {
     const double dense = depositedSurface(dry, "dry_" + tag);
     EXPECT_GT(loose, dense + 1.0e-3) << "bed " << seed << ": surface with capillary bridges " << loose << " m, without " << dense << " m";
   }
+}
+
+TEST(LiggghtsRun, BothEnginesFromOurBedAgreeOnTheSurfaceAndTheDraught) {
+  if (!haveLiggghts()) {
+    GTEST_SKIP() << "liggghts or mpirun not on PATH (Debian packages liggghts, openmpi-bin: scripts/install_deps.sh)";
+  }
+  // Issue 16 item 3 on the model both engines have (EPSD rolling, sjkr-like lens cohesion):
+  // our bed of each seed starts both the HP replay of our engine and a 2-rank LIGGGHTS run,
+  // which creates the same spheres at rest (without our contact history), settles them and
+  // clears the tool's place. The settled surface must agree within half a sphere radius on
+  // every bed, and the mean draught of the cone within 10 % or within the bed-to-bed scatter
+  // of the per-bed means, whichever is larger (200 spheres: the scatter is the larger one).
+  const TwinConfig config = TwinConfig::loadFile("test/data/twin/liggghts/deck_hp_liggghts_model.yaml");
+  const core::PassRecord pass = test::horizontalPass("hp", 0.3);
+  const double r_max = dem::loadSceneConfig(config.scene_file).bed.radius_max_m;
+  const auto meanForce = [](const core::TruthRun& run) {
+    const auto f = run.column("hp_cone_force_n");
+    double sum = 0.0;
+    for (size_t i = 1; i < f.size(); ++i) sum += f[i];  // row 0 is the rest row at x = 0
+    return f.size() > 1 ? sum / static_cast<double>(f.size() - 1) : 0.0;
+  };
+  std::vector<double> ours, theirs;
+  for (unsigned seed : {1001u, 1002u, 1003u}) {
+    const LiggghtsBed bed = liggghtsBedOf(config, seed);
+    const fs::path dir = freshDir("cross_" + std::to_string(seed));
+    writeLiggghtsScenarioJob(config, pass, dir.string(), 2, 0, bed);
+    runLiggghts(dir.string(), 2);
+    const core::TruthRun lig = collectLiggghtsJob(config, pass, dir.string(), bed).record;
+    TwinModel model;
+    model.bed_seed = seed;
+    const core::TruthRun dem_run = replayPass(config, pass, {}, 5.0, model);
+    ASSERT_TRUE(lig.metadata.count("bed_surface_m")) << "no surface line in the LIGGGHTS log";
+    const double s_ours = dem_run.metadata.at("bed_surface_m"), s_lig = lig.metadata.at("bed_surface_m");
+    ours.push_back(meanForce(dem_run));
+    theirs.push_back(meanForce(lig));
+    std::printf("bed %u: surface ours %.2f mm, LIGGGHTS from it %.2f mm; mean cone draught ours %.1f N, LIGGGHTS %.1f N\n", seed,
+                1e3 * s_ours, 1e3 * s_lig, ours.back(), theirs.back());
+    EXPECT_NEAR(s_lig, s_ours, 0.5 * r_max) << "bed " << seed;
+    removeDir(dir);
+  }
+  const auto mean = [](const std::vector<double>& v) { double s = 0; for (double x : v) s += x; return s / v.size(); };
+  const auto sd = [&](const std::vector<double>& v) {
+    const double m = mean(v);
+    double s = 0;
+    for (double x : v) s += (x - m) * (x - m);
+    return std::sqrt(s / (v.size() - 1));
+  };
+  const double scatter = std::max(sd(ours), sd(theirs));
+  std::printf("mean cone draught over the beds: ours %.1f N, LIGGGHTS %.1f N; bed-to-bed scatter %.1f / %.1f N\n", mean(ours),
+              mean(theirs), sd(ours), sd(theirs));
+  EXPECT_LE(std::fabs(mean(ours) - mean(theirs)), std::max(0.1 * std::fabs(mean(ours)), scatter));
 }
 
 TEST(LiggghtsDeck, ConsecutiveBedSeedsGiveDistinctLiggghtsBeds) {
@@ -898,7 +994,11 @@ TEST(LiggghtsCollect, OneRankRunThroughItsBatchScriptCollectsAsTheDirectRun) {
   const auto rows = readLiggghtsForce((direct / LiggghtsDeck::kForceFile).string());
   EXPECT_EQ(static_cast<int64_t>(rows.size()), deck.forceRows());
   ASSERT_GE(rows.size(), 10u) << "the 0.14 s pass gives a row every 10 ms";
-  const std::string expected = liggghtsRunRecord(config, pass, deck, rows).toYaml();
+  core::TruthRun expected_run = liggghtsRunRecord(config, pass, deck, rows);
+  const auto surface_m = liggghtsSettledSurface(direct.string());
+  ASSERT_TRUE(surface_m.has_value()) << "no 'soilbin surface_m' line in the log";
+  expected_run.metadata["bed_surface_m"] = *surface_m;  // the settled surface, from the log
+  const std::string expected = expected_run.toYaml();
   EXPECT_EQ(collectLiggghtsJob(config, pass, direct.string()).record.toYaml(), expected);
   // the same job folder run by its batch script, as SLURM would (one rank, no launcher)
   const fs::path batch = freshDir("batch");
