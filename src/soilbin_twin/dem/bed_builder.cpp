@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "soilbin_twin/dem/bed_builder.h"
 
+#include <omp.h>
+
 #include "soilbin_twin/dem/time_step.h"
 
 #include <algorithm>
@@ -145,6 +147,7 @@ namespace {
 SimulationConfig sceneConfig(const SceneConfig& sc, double factor) {
   SimulationConfig cfg = sc.simulation;
   cfg.time_step_s = sceneTimeStep(sc) * factor;
+  cfg.threads = sceneThreads(sc);
   return cfg;
 }
 
@@ -155,6 +158,12 @@ double sceneTimeStep(const SceneConfig& sc) {
   const auto& m = sc.materials.material(sc.materials.index(sc.bed.particle_material));
   return sc.simulation.time_step_fraction_of_rayleigh *
          rayleighTimeStep(sc.bed.radius_min_m, m.density_kg_per_m3, m.shear_modulus_pa, m.poisson_ratio);
+}
+
+int sceneThreads(const SceneConfig& sc) {
+  if (sc.simulation.threads > 0) return sc.simulation.threads;
+  const int team = omp_get_max_threads();
+  return std::max(1, std::min(team, bedParticleCount(sc.bed) / kMinSpheresPerThread));
 }
 
 int bedParticleCount(const BedConfig& b) {
