@@ -147,7 +147,6 @@ namespace {
 SimulationConfig sceneConfig(const SceneConfig& sc, double factor) {
   SimulationConfig cfg = sc.simulation;
   cfg.time_step_s = sceneTimeStep(sc) * factor;
-  cfg.threads = sceneThreads(sc);
   return cfg;
 }
 
@@ -160,10 +159,11 @@ double sceneTimeStep(const SceneConfig& sc) {
          rayleighTimeStep(sc.bed.radius_min_m, m.density_kg_per_m3, m.shear_modulus_pa, m.poisson_ratio);
 }
 
+int resolvedThreads(const SimulationConfig& config) { return config.threads > 0 ? config.threads : omp_get_max_threads(); }
+
 int sceneThreads(const SceneConfig& sc) {
   if (sc.simulation.threads > 0) return sc.simulation.threads;
-  const int team = omp_get_max_threads();
-  return std::max(1, std::min(team, bedParticleCount(sc.bed) / kMinSpheresPerThread));
+  return std::max(1, std::min(omp_get_max_threads(), bedParticleCount(sc.bed) / kMinSpheresPerThread));
 }
 
 int bedParticleCount(const BedConfig& b) {

@@ -50,14 +50,19 @@ struct BedReport {
 /// The scene's tool-phase step [s]: time_step_s, or time_step_fraction_of_rayleigh x T_R
 /// of the bed's radius_min_m in the particle material.
 double sceneTimeStep(const SceneConfig& scene);
-/// Spheres each OpenMP thread of a scene's engine gets at least: below that a team's barriers
-/// (several per step) cost more than the thread saves, and on a machine busy with other work
-/// a descheduled team member stalls every step. Measured 2026-12-25 on the 2-core machine at
-/// load 4: a 191-sphere HP replay of 20 786 steps took 0.3 s at 1 thread and 22 s at 2.
+/// Spheres each OpenMP thread of a replay's engine gets at least: below that a team's
+/// barriers (several per step) cost more than the thread saves, and on a machine busy with
+/// other work a descheduled team member stalls every step. Measured 2026-12-25 on the 2-core
+/// machine at load 4: a 191-sphere HP replay of 20 786 steps took 0.3 s at 1 thread and 22 s
+/// at 2. The deposition keeps the scene's own count (its beds, cached without the thread count
+/// in their key, stay the beds every earlier run and test was made on).
 constexpr int kMinSpheresPerThread = 1000;
-/// OpenMP threads of a scene's engine: dem.threads when set (> 0); else the OpenMP default,
-/// at most one per kMinSpheresPerThread spheres of the bed (bedParticleCount), at least one.
+/// OpenMP threads for a run on the scene's bed: dem.threads when set (> 0); else the OpenMP
+/// default, at most one per kMinSpheresPerThread spheres of the bed (bedParticleCount), at
+/// least one.
 int sceneThreads(const SceneConfig& scene);
+/// The team size an engine with `config` runs with: its threads, or the OpenMP default.
+int resolvedThreads(const SimulationConfig& config);
 
 /// Bodies the bed deposits: particle_count, or fill_height_m x box area x
 /// estimated_solid_fraction / mean body volume (at least 1).

@@ -35,15 +35,19 @@ bool toolInPass(const std::string& scenario_tool, const std::string& pass_tool) 
 /// The settled bed of the scene's base model, then (when any effect is on, the replay has its
 /// own time step, or `replay_materials` is given: the scene's with a base candidate's changes,
 /// base_parameters.h) the same bed in an engine with the effects, that step and those
-/// materials: the checkpoint of the base model loaded into it.
+/// materials: the checkpoint of the base model loaded into it; the replay runs on
+/// dem::sceneThreads() threads.
 std::unique_ptr<dem::Simulation> loadBed(const dem::SceneConfig& scene, const std::string& cache_dir,
                                          dem::BedReport* report, double replay_time_step_s,
                                          const dem::MaterialTable* replay_materials) {
   dem::SceneConfig base = scene;
   base.effects.clear();
   auto sim = dem::loadOrDepositBed(base, cache_dir, report);
-  if (scene.effects.empty() && replay_time_step_s <= 0 && !replay_materials) return sim;
+  const int threads = dem::sceneThreads(scene);  // a small bed replays on fewer threads than it deposited
+  if (scene.effects.empty() && replay_time_step_s <= 0 && !replay_materials && dem::resolvedThreads(sim->config()) == threads)
+    return sim;
   dem::SimulationConfig engine = sim->config();
+  engine.threads = threads;
   if (replay_time_step_s > 0) engine.time_step_s = replay_time_step_s;
   sim.reset();
   auto with = std::make_unique<dem::Simulation>(replay_materials ? *replay_materials : scene.materials, engine,
@@ -150,6 +154,7 @@ TrenchedBed loadTrenchedBed(const dem::SceneConfig& scene, const std::string& ca
   m.finish();
   bed.reset();
   if (replay_time_step_s > 0) engine.time_step_s = replay_time_step_s;  // the trench is dug at the bed's step
+  engine.threads = dem::sceneThreads(scene);  // the replay's team; the trench was dug with the bed's
   out.sim = std::make_unique<dem::Simulation>(replay_materials ? *replay_materials : scene.materials, engine,
                                               scene.makeEffects());
   out.sim->loadCheckpoint(ckpt, key);
