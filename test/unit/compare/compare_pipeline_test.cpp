@@ -289,6 +289,33 @@ TEST(ModelSelection, CalibrationBedsCompareEveryModelOnTheMeanOfTheSameBeds) {
   EXPECT_THROW(p.validate(3), std::invalid_argument);
 }
 
+TEST(ModelSelection, TheScreeningEvaluationsAreTheRunsDiagnoseMakesInItsOrder) {
+  // a farm (twin/evaluation_farm.h) shares out screeningEvaluations() before diagnose() asks
+  // for them: the list must be diagnose()'s calls, in order, so that no process waits for a run
+  // nobody announced
+  const auto measured = toyTwin({{"soil_tool_adhesion", 0.6}}, 98);
+  DiagnosisPlan p = plan();
+  p.fingerprint_beds = 2;
+  p.enabled = {{"depth_compaction", {{"phi", 0.1}}}};
+  std::vector<Evaluation> calls;
+  const TwinRunner recorded = [&](const std::vector<EnabledEffect>& e, unsigned seed) {
+    calls.push_back({e, seed});
+    return runToy(e, seed);
+  };
+  diagnose(measured, recorded, p, kCfg);
+  const std::vector<Evaluation> announced = screeningEvaluations(p);
+  ASSERT_EQ(announced.size(), calls.size());
+  EXPECT_EQ(announced.size(), 1u + 6u + 4u * 2u);
+  for (std::size_t i = 0; i < calls.size(); ++i) {
+    EXPECT_EQ(announced[i].seed, calls[i].seed) << "run " << i;
+    ASSERT_EQ(announced[i].effects.size(), calls[i].effects.size()) << "run " << i;
+    for (std::size_t k = 0; k < calls[i].effects.size(); ++k) {
+      EXPECT_EQ(announced[i].effects[k].name, calls[i].effects[k].name) << "run " << i;
+      EXPECT_EQ(announced[i].effects[k].params, calls[i].effects[k].params) << "run " << i;
+    }
+  }
+}
+
 TEST(ModelSelection, AReplicateBedThatFailedIsNoBedOfTheFingerprintsOrTheCalibration) {
   // Bed 2 blows up whatever runs on it: it is left out of the noise floor, and the
   // fingerprints and the calibration take the next beds that ran (1, 3, 4), not bed 2.
