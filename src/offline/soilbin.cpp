@@ -412,7 +412,7 @@ class FarmChildren {
       if (done != c.pid) continue;
       c.reaped = true;
       if (WIFEXITED(status) && WEXITSTATUS(status) == 0) continue;
-      const std::string log = out_dir_ + "/farm/rank_" + std::to_string(c.rank) + ".log";
+      const std::string log = soilbin_twin::twin::EvaluationFarm::memberLogFile(out_dir_, c.rank);
       std::string last, line;
       std::ifstream f(log);
       while (std::getline(f, line))
@@ -473,8 +473,8 @@ int diagnoseCommand(const std::string& config_path, const std::string& horizonta
                                 std::to_string(std::chrono::system_clock::now().time_since_epoch().count()),
               "--processes"};
   if (member.rank > 0) {  // the progress of rank 0 alone on the terminal
-    const std::string log = out_dir + "/farm/rank_" + std::to_string(member.rank) + ".log";
-    std::filesystem::create_directories(out_dir + "/farm");
+    const std::string log = tw::EvaluationFarm::memberLogFile(out_dir, member.rank);
+    std::filesystem::create_directories(std::filesystem::path(log).parent_path());
     if (!std::freopen(log.c_str(), "w", stdout)) throw std::runtime_error(log + ": cannot write the rank's log");
     dup2(fileno(stdout), fileno(stderr));
   }

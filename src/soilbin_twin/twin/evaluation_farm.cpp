@@ -149,7 +149,7 @@ struct EvaluationFarm::State {
       if (const auto n = ofThisRun(rankFile(r, "failed"), me.run_id))
         throw std::runtime_error("farm rank " + std::to_string(r) + " of " + std::to_string(me.size) +
                                  " stopped: " + (*n)["error"].as<std::string>("") +
-                                 (r > 0 ? " (its log: " + (dir / ("rank_" + std::to_string(r) + ".log")).string() + ")" : ""));
+                                 (r > 0 ? " (its log: " + EvaluationFarm::memberLogFile(dir.parent_path().string(), r) + ")" : ""));
     }
     if (check_peers) check_peers();
   }
@@ -293,6 +293,10 @@ std::vector<std::string> EvaluationFarm::report() const {
 
 std::string EvaluationFarm::memberRunDir(const std::string& run_dir, int rank) {
   return rank == 0 ? run_dir : (fs::path(run_dir) / "farm" / ("rank_" + std::to_string(rank))).string();
+}
+
+std::string EvaluationFarm::memberLogFile(const std::string& run_dir, int rank) {
+  return (fs::path(run_dir) / "farm" / ("rank_" + std::to_string(rank) + ".log")).string();
 }
 
 }  // namespace soilbin_twin::twin

@@ -89,6 +89,8 @@ class EvaluationFarm {
 
   /// The folder of rank r's own loop outputs: `run_dir` for rank 0, `run_dir`/farm/rank_<r> else.
   static std::string memberRunDir(const std::string& run_dir, int rank);
+  /// Rank r's progress log (r > 0): `run_dir`/farm/rank_<r>.log.
+  static std::string memberLogFile(const std::string& run_dir, int rank);
 
  private:
   struct State;
